@@ -1,0 +1,1 @@
+//! Kinematic chains of driving-simulator motion systems (work in progress).

@@ -1,0 +1,2 @@
+//! The `cuegen` command-line tool.
+fn main() {}
