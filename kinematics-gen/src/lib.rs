@@ -1,1 +1,40 @@
-//! Kinematic chains of driving-simulator motion systems (work in progress).
+//! Kinematic chains of driving-simulator motion systems.
+//!
+//! A [`Chain`] is a sequence of [`Stage`]s from ground to cabin (xy-drive,
+//! yaw-drive, hexapod, generic prismatic and revolute joints, fixed
+//! offsets), with workspace limits per DoF, the CRP offset and gravity. It
+//! comes from a [`Preset`] (the three systems of Kolff et al.), a TOML file
+//! ([`load_config`]) or code ([`Chain::builder`]).
+//!
+//! [`derive`] produces, symbolically, the MRP pose, body rates `ω`, `ω̇` and
+//! the specific force at the MRP and the CRP in a [`Variant`]; the
+//! [`Builder`] writes them as allocation-free Rust with analytic sparse
+//! Jacobians from a build script, and [`TapeChain`] evaluates the same
+//! functions at run time.
+//!
+//! Conventions (docs/CONVENTIONS.md): x forward, y left, z up; intrinsic
+//! z-y'-x'' Euler angles `R_IB = Rz(ψ) Ry(θ) Rx(φ)`; `S(ω) = R_IBᵀ Ṙ_IB`;
+//! `f = R_IBᵀ (p̈ + [0, 0, g])`.
+#![warn(missing_docs)]
+
+mod builder;
+mod chain;
+mod config;
+mod derive;
+mod error;
+mod generate;
+mod preset;
+mod stage;
+mod tape_chain;
+mod variant;
+
+pub use builder::{compile_presets, Builder};
+pub use chain::{Chain, ChainBuilder, Dof, DofLimits, Range, MAX_PITCH};
+pub use config::{load_config, parse_config};
+pub use derive::{derive, Kinematics, Symbols, Vec3};
+pub use error::{ChainError, ConfigError, Error};
+pub use generate::generate_source;
+pub use preset::{Preset, UnknownPreset};
+pub use stage::{Axis, DofKind, Stage, X, Y, Z};
+pub use tape_chain::{Outputs, TapeChain};
+pub use variant::{UnknownVariant, Variant};

@@ -1,0 +1,355 @@
+//! TOML configuration files of motion systems.
+//!
+//! ```toml
+//! name = "rail-hexapod"
+//! gravity = 9.81                    # m/s², optional (default 9.81)
+//! crp_offset = [-0.185, 0.40, 1.4]  # m, from MRP to CRP in the body frame
+//! dof_order = ["rail", "x_h", "y_h", "z_h", "phi", "theta", "psi"]  # optional
+//!
+//! [[stages]]
+//! kind = "prismatic"     # xy-drive | yaw-drive | hexapod | prismatic | revolute | offset
+//! name = "rail"
+//! axis = [1, 0, 0]
+//!
+//! [[stages]]
+//! kind = "hexapod"
+//!
+//! # Translations in m, m/s, m/s²; rotations in deg, deg/s, deg/s².
+//! # A number b means [-b, b]; [min, max] is accepted too.
+//! [limits]
+//! rail = { position = 2.0, velocity = 1.5, acceleration = 4.0 }
+//! x_h = { position = 0.28, velocity = 0.5, acceleration = 5.0 }
+//! # … one entry per DoF
+//! ```
+//!
+//! Stages: `xy-drive` (DoFs `x_d`, `y_d`), `yaw-drive` (`psi_d`), `hexapod`
+//! (`x_h`, `y_h`, `z_h`, `phi`, `theta`, `psi`), `prismatic` and `revolute`
+//! (`name`, `axis`), `offset` (`translation` in m, `rotation` as z-y'-x''
+//! Euler angles `[psi, theta, phi]` in deg). Any stage takes `names = [...]`
+//! to rename its DoFs.
+
+use std::collections::BTreeMap;
+use std::ops::Range as Span;
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::chain::{Chain, DofLimits, Range};
+use crate::error::{ChainError, ConfigError, Error};
+use crate::stage::{DofKind, Stage};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConfig {
+    name: Spanned<String>,
+    gravity: Option<Spanned<f64>>,
+    crp_offset: Option<Spanned<[f64; 3]>>,
+    dof_order: Option<Spanned<Vec<String>>>,
+    stages: Spanned<Vec<Spanned<RawStage>>>,
+    limits: Spanned<BTreeMap<String, Spanned<RawLimits>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStage {
+    kind: Spanned<String>,
+    name: Option<Spanned<String>>,
+    axis: Option<Spanned<[f64; 3]>>,
+    translation: Option<Spanned<[f64; 3]>>,
+    rotation: Option<Spanned<[f64; 3]>>,
+    names: Option<Spanned<Vec<String>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    position: Spanned<Bound>,
+    velocity: Spanned<Bound>,
+    acceleration: Spanned<Bound>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(untagged)]
+enum Bound {
+    Symmetric(f64),
+    Range([f64; 2]),
+}
+
+impl Bound {
+    fn range(self, scale: f64) -> Range {
+        match self {
+            Bound::Symmetric(b) => Range::symmetric(b * scale),
+            Bound::Range([lo, hi]) => Range {
+                min: lo * scale,
+                max: hi * scale,
+            },
+        }
+    }
+}
+
+const STAGE_KINDS: &str = "xy-drive, yaw-drive, hexapod, prismatic, revolute, offset";
+
+/// Locates byte offsets of a file for error messages.
+struct Source<'a> {
+    file: &'a Path,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn error(&self, span: Span<usize>, field: &str, message: impl Into<String>) -> ConfigError {
+        let start = span.start.min(self.text.len());
+        let before = &self.text[..start];
+        let line = before.matches('\n').count() + 1;
+        let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        ConfigError {
+            file: self.file.to_owned(),
+            line,
+            column,
+            field: field.to_owned(),
+            message: message.into(),
+        }
+    }
+
+    /// The dotted field name of the key on the line holding `offset`.
+    fn field_at(&self, offset: usize) -> String {
+        let start = offset.min(self.text.len());
+        let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = self.text[start..]
+            .find('\n')
+            .map_or(self.text.len(), |i| start + i);
+        let line = &self.text[line_start..line_end];
+        let table = self.text[..line_start]
+            .lines()
+            .rev()
+            .map(str::trim)
+            .find(|l| l.starts_with('['))
+            .map(|l| l.trim_matches(|c| c == '[' || c == ']').to_owned());
+        let key = line
+            .split('=')
+            .next()
+            .map(str::trim)
+            .filter(|k| !k.starts_with('['));
+        match (table, key) {
+            (Some(t), Some(k)) if !k.is_empty() => format!("{t}.{k}"),
+            (Some(t), _) => t,
+            (None, Some(k)) => k.to_owned(),
+            (None, None) => String::new(),
+        }
+    }
+}
+
+/// Parses a configuration file.
+///
+/// Every error names the file, line, column and field and says what is
+/// wrong.
+pub fn load_config(path: &Path) -> Result<Chain, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    Ok(parse_config(&text, path)?)
+}
+
+/// Parses configuration text; `file` is used in error messages only.
+///
+/// # Example
+/// ```
+/// use std::path::Path;
+/// let text = r#"
+/// name = "yaw-table"
+/// [[stages]]
+/// kind = "yaw-drive"
+/// [limits]
+/// psi_d = { position = 180, velocity = 60, acceleration = 120 }
+/// "#;
+/// let chain = kinematics_gen::parse_config(text, Path::new("yaw.toml")).unwrap();
+/// assert_eq!(chain.dofs()[0].name, "psi_d");
+/// let bad = text.replace("position = 180", "position = [10, -10]");
+/// let err = kinematics_gen::parse_config(&bad, Path::new("yaw.toml")).unwrap_err();
+/// assert_eq!(err.line, 6);
+/// assert!(err.to_string().starts_with("yaw.toml:6:"), "{err}");
+/// ```
+pub fn parse_config(text: &str, file: &Path) -> Result<Chain, ConfigError> {
+    let src = Source { file, text };
+    let raw: RawConfig = toml::from_str(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        src.error(span.clone(), &src.field_at(span.start), e.message().trim())
+    })?;
+    let mut builder = Chain::builder(raw.name.get_ref());
+    let mut stage_kinds = Vec::new();
+    for (k, st) in raw.stages.get_ref().iter().enumerate() {
+        let field = |f: &str| format!("stages[{k}].{f}");
+        let st = st.get_ref();
+        let need_axis = || {
+            st.axis.as_ref().map(|a| *a.get_ref()).ok_or_else(|| {
+                src.error(
+                    st.kind.span(),
+                    &field("axis"),
+                    "missing field `axis` (a unit vector [x, y, z])",
+                )
+            })
+        };
+        let need_name = || {
+            st.name
+                .as_ref()
+                .map(|n| n.get_ref().clone())
+                .ok_or_else(|| {
+                    src.error(
+                        st.kind.span(),
+                        &field("name"),
+                        "missing field `name` (the DoF name)",
+                    )
+                })
+        };
+        let stage = match st.kind.get_ref().as_str() {
+            "xy-drive" => Stage::XyDrive,
+            "yaw-drive" => Stage::YawDrive,
+            "hexapod" => Stage::Hexapod,
+            "prismatic" => Stage::Prismatic {
+                name: need_name()?,
+                axis: need_axis()?,
+            },
+            "revolute" => Stage::Revolute {
+                name: need_name()?,
+                axis: need_axis()?,
+            },
+            "offset" => Stage::Offset {
+                translation: st.translation.as_ref().map_or([0.0; 3], |t| *t.get_ref()),
+                rotation: st
+                    .rotation
+                    .as_ref()
+                    .map_or([0.0; 3], |r| r.get_ref().map(f64::to_radians)),
+            },
+            other => {
+                return Err(src.error(
+                    st.kind.span(),
+                    &field("kind"),
+                    format!("unknown stage `{other}`: expected one of {STAGE_KINDS}"),
+                ))
+            }
+        };
+        for (what, present) in [
+            ("name", st.name.as_ref().map(Spanned::span)),
+            ("axis", st.axis.as_ref().map(Spanned::span)),
+        ] {
+            if let (
+                Some(span),
+                Stage::XyDrive | Stage::YawDrive | Stage::Hexapod | Stage::Offset { .. },
+            ) = (present, &stage)
+            {
+                return Err(src.error(
+                    span,
+                    &field(what),
+                    format!(
+                        "stage `{}` takes no `{what}` (only prismatic and revolute do)",
+                        stage.kind_name()
+                    ),
+                ));
+            }
+        }
+        stage_kinds.push(stage.dofs());
+        builder = match &st.names {
+            Some(names) => {
+                let names: Vec<&str> = names.get_ref().iter().map(String::as_str).collect();
+                builder.stage_named(stage, &names)
+            }
+            None => builder.stage(stage),
+        };
+    }
+    let kinds: BTreeMap<String, DofKind> = raw
+        .stages
+        .get_ref()
+        .iter()
+        .zip(&stage_kinds)
+        .flat_map(|(st, dofs)| {
+            let names = st.get_ref().names.as_ref().map(|n| n.get_ref().clone());
+            dofs.iter()
+                .enumerate()
+                .map(move |(i, (name, kind))| {
+                    let name = names
+                        .as_ref()
+                        .and_then(|n| n.get(i).cloned())
+                        .unwrap_or_else(|| name.clone());
+                    (name, *kind)
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    for (name, lim) in raw.limits.get_ref() {
+        let scale = match kinds.get(name) {
+            Some(DofKind::Rotational) => std::f64::consts::PI / 180.0,
+            Some(DofKind::Translational) => 1.0,
+            None => {
+                let known: Vec<&str> = kinds.keys().map(String::as_str).collect();
+                return Err(src.error(
+                    lim.span(),
+                    &format!("limits.{name}"),
+                    format!(
+                        "unknown DoF `{name}`: the chain's DoFs are {}",
+                        known.join(", ")
+                    ),
+                ));
+            }
+        };
+        let l = lim.get_ref();
+        builder = builder.limits(
+            name,
+            DofLimits {
+                position: l.position.get_ref().range(scale),
+                velocity: l.velocity.get_ref().range(scale),
+                acceleration: l.acceleration.get_ref().range(scale),
+            },
+        );
+    }
+    if let Some(g) = &raw.gravity {
+        builder = builder.gravity(*g.get_ref());
+    }
+    if let Some(r) = &raw.crp_offset {
+        builder = builder.crp_offset(*r.get_ref());
+    }
+    if let Some(order) = &raw.dof_order {
+        let names: Vec<&str> = order.get_ref().iter().map(String::as_str).collect();
+        builder = builder.dof_order(&names);
+    }
+    builder.build().map_err(|e| locate(&src, &raw, e))
+}
+
+/// Attaches the position of the offending field to a chain error.
+fn locate(src: &Source<'_>, raw: &RawConfig, err: ChainError) -> ConfigError {
+    let limit_span = |dof: &str, what: &str| -> Option<(Span<usize>, String)> {
+        let lim = raw.limits.get_ref().get(dof)?;
+        let l = lim.get_ref();
+        let span = match what {
+            "position" => l.position.span(),
+            "velocity" => l.velocity.span(),
+            "acceleration" => l.acceleration.span(),
+            _ => lim.span(),
+        };
+        Some((span, format!("limits.{dof}.{what}")))
+    };
+    let (span, field) = match &err {
+        ChainError::EmptyRange { dof, what, .. } | ChainError::NeutralOutside { dof, what } => {
+            limit_span(dof, what)
+        }
+        ChainError::PitchSingularity { dof, .. } => limit_span(dof, "position"),
+        ChainError::NonFinite { field } if field.starts_with("crp_offset") => {
+            raw.crp_offset.as_ref().map(|r| (r.span(), field.clone()))
+        }
+        ChainError::NonFinite { field } => {
+            field.split_once('.').and_then(|(d, w)| limit_span(d, w))
+        }
+        ChainError::Gravity { .. } => raw
+            .gravity
+            .as_ref()
+            .map(|g| (g.span(), "gravity".to_owned())),
+        ChainError::MissingLimits { name } => Some((raw.limits.span(), format!("limits.{name}"))),
+        ChainError::UnknownDof { .. } | ChainError::MissingFromOrder { .. } => raw
+            .dof_order
+            .as_ref()
+            .map(|o| (o.span(), "dof_order".to_owned())),
+        _ => None,
+    }
+    .unwrap_or_else(|| (raw.stages.span(), "stages".to_owned()));
+    src.error(span, &field, err.to_string())
+}
