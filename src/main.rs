@@ -1,2 +1,43 @@
-//! The `cuegen` command-line tool.
-fn main() {}
+//! `cuegen`: generate kinematic chains of driving-simulator motion systems,
+//! evaluate them, reproduce the paper, run motion cueing and benchmark.
+//!
+//! Exit codes: 0 success, 1 runtime failure, 2 usage or input error.
+
+mod bench;
+mod chain_arg;
+mod cli;
+mod error;
+mod eval;
+mod generate;
+
+use clap::Parser;
+
+fn main() -> std::process::ExitCode {
+    let cli = cli::Cli::parse();
+    let result = match cli.command {
+        cli::Command::Generate(args) => generate::run(&args),
+        cli::Command::Eval(args) => eval::run(&args),
+        cli::Command::Bench(args) => bench::run(&args),
+    };
+    match result {
+        Ok(text) => {
+            // A closed pipe (`cuegen eval … | head`) is not an error.
+            use std::io::Write;
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("error: writing to standard output: {e}");
+                    std::process::ExitCode::from(1)
+                }
+                _ => std::process::ExitCode::SUCCESS,
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

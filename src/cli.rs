@@ -1,0 +1,97 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use kinematics_gen::{Preset, Variant};
+
+/// Kinematic chains and model-predictive motion cueing for driving
+/// simulators.
+#[derive(Parser, Debug)]
+#[command(name = "cuegen", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print or write the generated Rust of a chain.
+    Generate(GenerateArgs),
+    /// Evaluate a chain at one state: f_C, f_M, ω, ω̇ and the Jacobian.
+    Eval(EvalArgs),
+    /// Time the generated chains and the tape interpreter.
+    Bench(BenchArgs),
+}
+
+/// Which chain: a preset or a configuration file.
+#[derive(Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
+pub struct ChainSource {
+    /// A built-in system: hexapod, ruby-space, sapphire-space.
+    #[arg(long, value_parser = parse_preset)]
+    pub preset: Option<Preset>,
+    /// A TOML configuration file (see configs/ for examples).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+fn parse_preset(s: &str) -> Result<Preset, String> {
+    s.parse()
+        .map_err(|e: kinematics_gen::UnknownPreset| e.to_string())
+}
+
+fn parse_variant(s: &str) -> Result<Variant, String> {
+    s.parse()
+        .map_err(|e: kinematics_gen::UnknownVariant| e.to_string())
+}
+
+/// Arguments of `cuegen generate`.
+#[derive(Args, Debug)]
+pub struct GenerateArgs {
+    /// The chain.
+    #[command(flatten)]
+    pub chain: ChainSource,
+    /// Kinematic variant: exact, paper, small-angle.
+    #[arg(long, default_value = "exact", value_parser = parse_variant)]
+    pub variant: Variant,
+    /// Write to this file instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// Arguments of `cuegen eval`.
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// The chain.
+    #[command(flatten)]
+    pub chain: ChainSource,
+    /// Kinematic variant: exact, paper, small-angle.
+    #[arg(long, default_value = "exact", value_parser = parse_variant)]
+    pub variant: Variant,
+    /// Positions, comma-separated in DoF order (m, rad); default all zero.
+    #[arg(long, value_name = "a,b,…", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Velocities (m/s, rad/s); default all zero.
+    #[arg(long, value_name = "a,b,…", allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// Accelerations (m/s², rad/s²); default all zero.
+    #[arg(long, value_name = "a,b,…", allow_hyphen_values = true)]
+    pub qdd: Option<String>,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `cuegen bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Approximate wall time per measured function, seconds.
+    #[arg(long, default_value_t = 0.3)]
+    pub seconds: f64,
+}
