@@ -1,0 +1,83 @@
+//! Criterion benches of the chain hot path: `eval_y` and
+//! `eval_with_jacobian` of the generated presets (called through
+//! `GeneratedChain`, i.e. through a function pointer, as from another
+//! translation unit) and of the tape interpreter.
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use kinematics_gen::{Preset, TapeChain, Variant};
+use mpc::{Chain, GeneratedChain};
+
+/// 64 seeded states (q in [-0.5, 0.5], qd in [-1, 1], qdd in [-2, 2], like
+/// the CasADi peer harness), cycled so that no call repeats its input.
+fn states(n: usize) -> Vec<[Vec<f64>; 3]> {
+    let mut s: u64 = 0x1234;
+    let mut unit = move || {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..64)
+        .map(|_| {
+            let q = (0..n).map(|_| unit() - 0.5).collect();
+            let qd = (0..n).map(|_| 2.0 * unit() - 1.0).collect();
+            let qdd = (0..n).map(|_| 4.0 * unit() - 2.0).collect();
+            [q, qd, qdd]
+        })
+        .collect()
+}
+
+fn bench_eval(c: &mut Criterion) {
+    let mut group = c.benchmark_group("eval_with_jacobian");
+    for preset in Preset::ALL {
+        for variant in Variant::ALL {
+            let chain = GeneratedChain::new(preset, variant);
+            let xs = states(chain.dof());
+            let mut y = [0.0; 6];
+            let mut jac = vec![0.0; chain.jacobian_rows().len()];
+            let id = BenchmarkId::new(format!("generated/{preset}"), variant);
+            let mut k = 0;
+            group.bench_function(id, |b| {
+                b.iter(|| {
+                    let [q, qd, qdd] = &xs[k % 64];
+                    k += 1;
+                    chain.eval_with_jacobian(q, qd, qdd, &mut y, &mut jac);
+                    jac[0] + y[0]
+                })
+            });
+        }
+        let mut tape = TapeChain::new(&preset.chain(), Variant::Exact).expect("preset compiles");
+        let xs = states(tape.chain().dofs().len());
+        let mut y = [0.0; 6];
+        let mut jac = vec![0.0; tape.pattern().nnz()];
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new(format!("tape/{preset}"), "exact"), |b| {
+            b.iter(|| {
+                let [q, qd, qdd] = &xs[k % 64];
+                k += 1;
+                tape.eval_with_jacobian(q, qd, qdd, &mut y, &mut jac);
+                jac[0] + y[0]
+            })
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("eval_y");
+    for preset in Preset::ALL {
+        let chain = GeneratedChain::new(preset, Variant::Exact);
+        let xs = states(chain.dof());
+        let mut y = [0.0; 6];
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new("generated", preset), |b| {
+            b.iter(|| {
+                let [q, qd, qdd] = &xs[k % 64];
+                k += 1;
+                chain.eval(q, qd, qdd, &mut y);
+                y[0]
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_eval);
+criterion_main!(benches);

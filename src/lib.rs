@@ -1,0 +1,5 @@
+//! The library behind the `cuegen` command-line tool: the reproductions and
+//! studies it runs, callable from tests and other programs.
+#![warn(missing_docs)]
+
+pub mod paper;
