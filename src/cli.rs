@@ -24,6 +24,8 @@ pub enum Command {
     Eval(EvalArgs),
     /// Time the generated chains and the tape interpreter.
     Bench(BenchArgs),
+    /// Reproduce the paper's simulations (Figs. 4-6) and compare variants.
+    Paper(PaperArgs),
 }
 
 /// Which chain: a preset or a configuration file.
@@ -94,4 +96,15 @@ pub struct BenchArgs {
     /// Approximate wall time per measured function, seconds.
     #[arg(long, default_value_t = 0.3)]
     pub seconds: f64,
+}
+
+/// Arguments of `cuegen paper`.
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Directory for CSV files and plots.
+    #[arg(long, default_value = "out/paper", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
 }

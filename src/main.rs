@@ -3,21 +3,20 @@
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 usage or input error.
 
-mod bench;
 mod chain_arg;
 mod cli;
+mod cmd;
 mod error;
-mod eval;
-mod generate;
 
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     let cli = cli::Cli::parse();
     let result = match cli.command {
-        cli::Command::Generate(args) => generate::run(&args),
-        cli::Command::Eval(args) => eval::run(&args),
-        cli::Command::Bench(args) => bench::run(&args),
+        cli::Command::Generate(args) => cmd::generate::run(&args),
+        cli::Command::Eval(args) => cmd::eval::run(&args),
+        cli::Command::Bench(args) => cmd::bench::run(&args),
+        cli::Command::Paper(args) => cmd::paper::run(&args),
     };
     match result {
         Ok(text) => {
