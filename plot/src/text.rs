@@ -1,12 +1,11 @@
 //! Text measured and rasterised with the embedded DejaVu Sans.
 //!
 //! Plotters' own font back ends either need system fonts (`ttf`) or place
-//! glyphs without their side bearings (the `ab_glyph` feature of plotters
-//! 0.3.7: "10" prints as
-//! "1 0"). [`Typeset`] wraps a backend and takes over text: it measures every
-//! string with the embedded font (so layout is the same for SVG and PNG) and,
-//! for bitmaps, rasterises it with ab_glyph; vector backends keep their own
-//! `<text>` output. Sizes follow plotters' SVG convention: a text style of
+//! glyphs without their side bearings (its `ab_glyph` feature in 0.3.7: "10"
+//! prints as "1 0"). [`Typeset`] wraps a backend and takes over text: it
+//! measures every string with the embedded font (so layout is the same for
+//! SVG and PNG) and, for bitmaps, rasterises it with ab_glyph; vector
+//! backends keep their own `<text>` output. Sizes follow plotters' SVG convention: a text style of
 //! size `s` has an em of `s / 1.24` pixels.
 
 use std::sync::OnceLock;
