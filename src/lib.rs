@@ -2,4 +2,5 @@
 //! studies it runs, callable from tests and other programs.
 #![warn(missing_docs)]
 
+pub mod forcing;
 pub mod paper;

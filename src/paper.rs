@@ -7,6 +7,8 @@ use kinematics_gen::{Outputs, Preset, Variant};
 use mpc::GeneratedChain;
 use rayon::prelude::*;
 
+use crate::forcing::Sinusoids;
+
 /// Frequency of every forcing sinusoid: a 90° corner in 3 s, rad/s.
 pub const FREQUENCY: f64 = 0.5;
 /// Simulated duration, s.
@@ -114,57 +116,36 @@ pub const CONDITIONS: [Condition; 5] = [
     },
 ];
 
-/// The forcing of one condition: amplitudes per DoF in chain order
-/// `[x_d, y_d, psi_d, x_h, y_h, z_h, phi, theta, psi]` and the phases of
-/// Section III-A, `2π·k/9` for `k = 1..9` in the order
+/// The paper's forcing with yaw-drive amplitude `yaw_deg` and translational
+/// amplitudes `[x_h, y_h, z_h, x_d, y_d]`: sinusoids on the nine DoFs in
+/// chain order `[x_d, y_d, psi_d, x_h, y_h, z_h, phi, theta, psi]` with the
+/// phases of Section III-A, `2π·k/9` for `k = 1..9` in the order
 /// `[x_h, y_h, z_h, phi, theta, psi, x_d, y_d, psi_d]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Forcing {
-    amplitude: [f64; 9],
-    phase: [f64; 9],
+pub fn forcing(yaw_deg: f64, translations: [f64; 5]) -> Sinusoids {
+    let [xh, yh, zh, xd, yd] = translations;
+    let a = ROTATION_AMPLITUDE;
+    let k = |k: f64| 2.0 * std::f64::consts::PI * k / 9.0;
+    Sinusoids::new(
+        FREQUENCY,
+        vec![xd, yd, yaw_deg.to_radians(), xh, yh, zh, a, a, a],
+        vec![
+            k(7.0),
+            k(8.0),
+            k(9.0),
+            k(1.0),
+            k(2.0),
+            k(3.0),
+            k(4.0),
+            k(5.0),
+            k(6.0),
+        ],
+    )
 }
 
-impl Forcing {
-    /// The forcing with yaw-drive amplitude `yaw_deg` and translational
-    /// amplitudes `[x_h, y_h, z_h, x_d, y_d]`.
-    pub fn new(yaw_deg: f64, translations: [f64; 5]) -> Self {
-        let [xh, yh, zh, xd, yd] = translations;
-        let a = ROTATION_AMPLITUDE;
-        let k = |k: f64| 2.0 * std::f64::consts::PI * k / 9.0;
-        Self {
-            amplitude: [xd, yd, yaw_deg.to_radians(), xh, yh, zh, a, a, a],
-            phase: [
-                k(7.0),
-                k(8.0),
-                k(9.0),
-                k(1.0),
-                k(2.0),
-                k(3.0),
-                k(4.0),
-                k(5.0),
-                k(6.0),
-            ],
-        }
-    }
-
-    /// The forcing of a condition.
-    pub fn of(c: &Condition) -> Self {
-        Self::new(c.yaw_amplitude_deg, c.translation_amplitudes)
-    }
-
-    /// Position, velocity and acceleration of every DoF at time `t`
-    /// (eqs. 18–20, analytic).
-    pub fn state(&self, t: f64) -> [[f64; 9]; 3] {
-        let w = FREQUENCY;
-        let mut s = [[0.0; 9]; 3];
-        for i in 0..9 {
-            let (sin, cos) = (w * t + self.phase[i]).sin_cos();
-            let a = self.amplitude[i];
-            s[0][i] = a * sin;
-            s[1][i] = w * a * cos;
-            s[2][i] = -w * w * a * sin;
-        }
-        s
+impl Condition {
+    /// The forcing of this condition.
+    pub fn forcing(&self) -> Sinusoids {
+        forcing(self.yaw_amplitude_deg, self.translation_amplitudes)
     }
 }
 
@@ -175,11 +156,12 @@ pub fn times(dt: f64) -> Vec<f64> {
 }
 
 /// Evaluates a generated chain along a forcing at `times`.
-pub fn simulate(chain: &GeneratedChain, forcing: &Forcing, times: &[f64]) -> Vec<Outputs> {
+pub fn simulate(chain: &GeneratedChain, forcing: &Sinusoids, times: &[f64]) -> Vec<Outputs> {
+    let [mut q, mut qd, mut qdd] = forcing.state(0.0);
     times
         .iter()
         .map(|&t| {
-            let [q, qd, qdd] = forcing.state(t);
+            forcing.state_into(t, &mut q, &mut qd, &mut qdd);
             chain
                 .outputs(&q, &qd, &qdd)
                 .expect("the paper's chains have nine DoFs")
@@ -249,7 +231,7 @@ pub fn run_conditions(times: &[f64]) -> Vec<ConditionRun> {
         .par_iter()
         .map(|c| {
             let chain = GeneratedChain::new(c.yaw_drive.preset(), Variant::Exact);
-            let delta = delta_f(&simulate(&chain, &Forcing::of(c), times));
+            let delta = delta_f(&simulate(&chain, &c.forcing(), times));
             ConditionRun {
                 condition: *c,
                 stats: stats(&delta),
@@ -271,7 +253,7 @@ pub fn sweep(
     let results: Vec<(f64, f64)> = amplitudes_deg
         .par_iter()
         .map(|&a| {
-            let forcing = Forcing::new(a, RUBY);
+            let forcing = forcing(a, RUBY);
             let max = |c: &GeneratedChain| stats(&delta_f(&simulate(c, &forcing, times))).max_norm;
             let r = (max(&below), max(&above));
             progress();
@@ -309,7 +291,7 @@ pub fn compare_variants(times: &[f64]) -> Vec<VariantComparison> {
         .collect();
     jobs.par_iter()
         .map(|&(c, variant)| {
-            let forcing = Forcing::of(&c);
+            let forcing = c.forcing();
             let preset = c.yaw_drive.preset();
             let exact = simulate(
                 &GeneratedChain::new(preset, Variant::Exact),

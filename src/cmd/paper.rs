@@ -5,8 +5,8 @@ use std::fmt::Write;
 use std::path::Path;
 
 use cuegen::paper::{
-    compare_variants, run_conditions, sweep, times, ConditionRun, Forcing, VariantComparison,
-    CONDITIONS, THRESHOLD_AXIS, THRESHOLD_NORM,
+    compare_variants, run_conditions, sweep, times, ConditionRun, VariantComparison, CONDITIONS,
+    THRESHOLD_AXIS, THRESHOLD_NORM,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use plot::{Figure, LineStyle, Series};
@@ -107,7 +107,7 @@ fn forcing_figure(out: &Path, t: &[f64]) -> Result<(), CliError> {
             &conditions[..1]
         };
         for (k, c) in sets.iter().enumerate() {
-            let f = Forcing::of(c);
+            let f = c.forcing();
             let y: Vec<f64> = t
                 .iter()
                 .map(|&t| {
