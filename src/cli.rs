@@ -26,6 +26,44 @@ pub enum Command {
     Bench(BenchArgs),
     /// Reproduce the paper's simulations (Figs. 4-6) and compare variants.
     Paper(PaperArgs),
+    /// Compare kinematic models or cueing modes.
+    #[command(subcommand)]
+    Compare(CompareCommand),
+}
+
+/// What `cuegen compare` compares.
+#[derive(Subcommand, Debug)]
+pub enum CompareCommand {
+    /// The `paper` and `small-angle` variants against `exact` over amplitude
+    /// sweeps of the rotational DoFs.
+    Kinematics(CompareKinematicsArgs),
+}
+
+/// An optional chain: a preset or a configuration file (default: every
+/// preset).
+#[derive(Args, Debug, Clone)]
+#[group(required = false, multiple = false)]
+pub struct OptionalChain {
+    /// A built-in system: hexapod, ruby-space, sapphire-space.
+    #[arg(long, value_parser = parse_preset)]
+    pub preset: Option<Preset>,
+    /// A TOML configuration file.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+/// Arguments of `cuegen compare kinematics`.
+#[derive(Args, Debug)]
+pub struct CompareKinematicsArgs {
+    /// The chain (default: every preset).
+    #[command(flatten)]
+    pub chain: OptionalChain,
+    /// Directory for CSV files and plots.
+    #[arg(long, default_value = "out/compare", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which chain: a preset or a configuration file.

@@ -2,5 +2,6 @@
 //! studies it runs, callable from tests and other programs.
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod forcing;
 pub mod paper;

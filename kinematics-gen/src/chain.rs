@@ -123,6 +123,22 @@ impl Chain {
         &self.dofs
     }
 
+    /// The stage that moves DoF `dof` (in `q` order).
+    ///
+    /// # Panics
+    /// If `dof` is not below the number of DoFs.
+    pub fn stage_of(&self, dof: usize) -> &Stage {
+        let mut remaining = self.stage_index[dof];
+        for stage in &self.stages {
+            let n = stage.dofs().len();
+            if remaining < n {
+                return stage;
+            }
+            remaining -= n;
+        }
+        unreachable!("every DoF belongs to a stage")
+    }
+
     /// Offset from MRP to CRP in the body frame, m.
     pub fn crp_offset(&self) -> [f64; 3] {
         self.crp_offset

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod compare_kinematics;
 pub mod eval;
 pub mod generate;
 pub mod paper;

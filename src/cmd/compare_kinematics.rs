@@ -1,0 +1,218 @@
+//! `cuegen compare kinematics`: simplified variants against `exact`.
+
+use std::fmt::Write;
+
+use cuegen::compare::{sweeps, ChainModel, Sweep, THRESHOLD_RATE, THRESHOLD_RATE_NORM};
+use cuegen::paper::{THRESHOLD_AXIS, THRESHOLD_NORM};
+use kinematics_gen::Preset;
+use plot::{Figure, Series};
+use serde::Serialize;
+
+use crate::cli::CompareKinematicsArgs;
+use crate::error::{write_file, CliError};
+
+#[derive(Serialize)]
+struct VariantJson {
+    variant: &'static str,
+    f_crp_norm: Vec<f64>,
+    f_crp_axis: Vec<f64>,
+    omega_norm: Vec<f64>,
+    exceeds_f_norm_deg: Option<f64>,
+    exceeds_f_axis_deg: Option<f64>,
+    exceeds_omega_deg: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct SweepJson {
+    chain: String,
+    sweep: &'static str,
+    amplitude_deg: Vec<f64>,
+    variants: Vec<VariantJson>,
+}
+
+/// The `--json` output (a contract: fields are only ever added).
+#[derive(Serialize)]
+struct CompareJson {
+    thresholds: Thresholds,
+    kinematics: Vec<SweepJson>,
+}
+
+#[derive(Serialize)]
+struct Thresholds {
+    f_axis: f64,
+    f_norm: f64,
+    omega_axis: f64,
+    omega_norm: f64,
+}
+
+fn figure(out: &std::path::Path, s: &Sweep) -> Result<(), CliError> {
+    let mut fig = Figure::new(format!(
+        "{}: simplified variants against exact ({} sweep)",
+        s.chain,
+        s.kind.name()
+    ));
+    fig.size(1200, 900).grid(2, 1).share_x();
+    let x_name = match s.kind {
+        cuegen::compare::SweepKind::HexapodRotations => "hexapod roll/pitch/yaw amplitude",
+        cuegen::compare::SweepKind::OtherRotations => "yaw-drive amplitude",
+    };
+    let f = fig.panel();
+    f.x_label(x_name, "deg")
+        .y_label("max ‖f_C − f_C,exact‖", "m/s²")
+        .hline(THRESHOLD_NORM, "threshold 0.087 m/s²");
+    for (k, v) in s.variants.iter().enumerate() {
+        f.series(
+            Series::new(
+                v.variant.name(),
+                s.amplitude_deg.clone(),
+                v.f_crp_norm.clone(),
+            )
+            .color(k),
+        );
+    }
+    let w = fig.panel();
+    w.x_label(x_name, "deg")
+        .y_label("max ‖ω − ω_exact‖", "rad/s")
+        .hline(THRESHOLD_RATE_NORM, "threshold 3·√3 °/s");
+    for (k, v) in s.variants.iter().enumerate() {
+        w.series(
+            Series::new(
+                v.variant.name(),
+                s.amplitude_deg.clone(),
+                v.omega_norm.clone(),
+            )
+            .color(k),
+        );
+    }
+    fig.save(out, &format!("kinematics_{}_{}", s.chain, s.kind.name()))
+        .map_err(|e| CliError::Runtime(e.to_string()))
+}
+
+fn csv(out: &std::path::Path, s: &Sweep) -> Result<(), CliError> {
+    let mut text = String::from("amplitude_deg");
+    for v in &s.variants {
+        let n = v.variant.module_name();
+        let _ = write!(text, ",{n}_f_crp_norm,{n}_f_crp_axis,{n}_omega_norm");
+    }
+    text.push('\n');
+    for (k, a) in s.amplitude_deg.iter().enumerate() {
+        let _ = write!(text, "{a}");
+        for v in &s.variants {
+            let _ = write!(
+                text,
+                ",{},{},{}",
+                v.f_crp_norm[k], v.f_crp_axis[k], v.omega_norm[k]
+            );
+        }
+        text.push('\n');
+    }
+    write_file(
+        &out.join(format!("kinematics_{}_{}.csv", s.chain, s.kind.name())),
+        &text,
+    )
+}
+
+fn fmt_deg(a: Option<f64>) -> String {
+    a.map_or("never".to_owned(), |a| format!("{a}°"))
+}
+
+/// Runs the comparison.
+pub fn run(args: &CompareKinematicsArgs) -> Result<String, CliError> {
+    let models: Vec<ChainModel> = match (&args.chain.preset, &args.chain.config) {
+        (Some(p), _) => vec![ChainModel::Preset(*p)],
+        (None, Some(path)) => vec![ChainModel::Runtime(Box::new(kinematics_gen::load_config(
+            path,
+        )?))],
+        (None, None) => Preset::ALL.into_iter().map(ChainModel::Preset).collect(),
+    };
+    let mut all = Vec::new();
+    for m in &models {
+        all.extend(sweeps(m)?);
+    }
+    for s in &all {
+        csv(&args.out, s)?;
+        figure(&args.out, s)?;
+    }
+    if args.json {
+        let json = CompareJson {
+            thresholds: Thresholds {
+                f_axis: THRESHOLD_AXIS,
+                f_norm: THRESHOLD_NORM,
+                omega_axis: THRESHOLD_RATE,
+                omega_norm: THRESHOLD_RATE_NORM,
+            },
+            kinematics: all
+                .iter()
+                .map(|s| SweepJson {
+                    chain: s.chain.clone(),
+                    sweep: s.kind.name(),
+                    amplitude_deg: s.amplitude_deg.clone(),
+                    variants: s
+                        .variants
+                        .iter()
+                        .map(|v| VariantJson {
+                            variant: v.variant.name(),
+                            f_crp_norm: v.f_crp_norm.clone(),
+                            f_crp_axis: v.f_crp_axis.clone(),
+                            omega_norm: v.omega_norm.clone(),
+                            exceeds_f_norm_deg: v.exceeds_f_norm(&s.amplitude_deg),
+                            exceeds_f_axis_deg: v.exceeds_f_axis(&s.amplitude_deg),
+                            exceeds_omega_deg: v.exceeds_omega(&s.amplitude_deg),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        };
+        return serde_json::to_string(&json)
+            .map(|s| s + "\n")
+            .map_err(|e| CliError::Runtime(e.to_string()));
+    }
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "Simplified variants against exact at the CRP (sinusoids at 0.5 rad/s for 40 s).\n\
+         Thresholds: f 0.05 m/s² per axis, 0.087 m/s² norm (Reymond and Kemeny 2000);\n\
+         ω 3 °/s per axis, 5.2 °/s norm (tilt-rate threshold, Groen and Bles 2004).\n"
+    );
+    let _ = writeln!(
+        t,
+        "{:<16} {:<18} {:<12} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "chain",
+        "sweep",
+        "variant",
+        "max A",
+        "‖Δf‖ at max",
+        "‖Δω‖ at max",
+        "f norm >",
+        "f axis >",
+        "ω norm >"
+    );
+    for s in &all {
+        let last = s.amplitude_deg.len() - 1;
+        for v in &s.variants {
+            let _ = writeln!(
+                t,
+                "{:<16} {:<18} {:<12} {:>8}° {:>12.4} {:>12.5} {:>12} {:>12} {:>12}",
+                s.chain,
+                s.kind.name(),
+                v.variant.name(),
+                s.amplitude_deg[last],
+                v.f_crp_norm[last],
+                v.omega_norm[last],
+                fmt_deg(v.exceeds_f_norm(&s.amplitude_deg)),
+                fmt_deg(v.exceeds_f_axis(&s.amplitude_deg)),
+                fmt_deg(v.exceeds_omega(&s.amplitude_deg)),
+            );
+        }
+    }
+    let _ = writeln!(
+        t,
+        "\n(\"f norm > 12°\": the error first exceeds the threshold at that amplitude.)"
+    );
+    let _ = writeln!(
+        t,
+        "wrote kinematics_*.csv, .svg, .png to {}",
+        args.out.display()
+    );
+    Ok(t)
+}
