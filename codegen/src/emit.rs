@@ -28,11 +28,27 @@ pub fn f64_tokens(v: f64) -> TokenStream {
     }
 }
 
-fn temp(k: usize) -> Ident {
-    format_ident!("t{}", k)
+fn temp(prefix: &str, k: usize) -> Ident {
+    format_ident!("{}{}", prefix, k)
 }
 
-fn slot_tokens(slot: Slot, inputs: &[Ident]) -> TokenStream {
+/// The prefix of the temporaries: `t`, lengthened with `t` until no input or
+/// output name is the prefix followed by digits (which a temporary would
+/// shadow).
+fn temp_prefix(names: &[&str]) -> String {
+    let mut prefix = String::from("t");
+    let clashes = |p: &str, name: &str| {
+        crate::function::unraw(name)
+            .strip_prefix(p)
+            .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+    };
+    while names.iter().any(|n| clashes(&prefix, n)) {
+        prefix.push('t');
+    }
+    prefix
+}
+
+fn slot_tokens(slot: Slot, inputs: &[Ident], prefix: &str) -> TokenStream {
     match slot {
         Slot::Input { array, index } => {
             let name = &inputs[array];
@@ -41,14 +57,15 @@ fn slot_tokens(slot: Slot, inputs: &[Ident]) -> TokenStream {
         }
         Slot::Const(v) => f64_tokens(v),
         Slot::Temp(k) => {
-            let t = temp(k);
+            let t = temp(prefix, k);
             quote!(#t)
         }
     }
 }
 
-fn instr_tokens(instr: &Instr, inputs: &[Ident]) -> TokenStream {
-    let s = |slot| slot_tokens(slot, inputs);
+fn instr_tokens(instr: &Instr, inputs: &[Ident], prefix: &str) -> TokenStream {
+    let s = |slot| slot_tokens(slot, inputs, prefix);
+    let temp = |k| temp(prefix, k);
     match *instr {
         Instr::Binary { op, dst, a, b } => {
             let (t, a, b) = (temp(dst), s(a), s(b));
@@ -99,15 +116,23 @@ pub(crate) fn function_tokens(function: &Function<'_>, program: &Program) -> Tok
         let len = Literal::usize_unsuffixed(*len);
         quote!(#n: &mut [f64; #len])
     });
-    let body = program.instrs.iter().map(|i| instr_tokens(i, &inputs));
+    let names: Vec<&str> = function
+        .input_names()
+        .chain(function.outputs().map(|(n, _)| n))
+        .collect();
+    let prefix = temp_prefix(&names);
+    let body = program
+        .instrs
+        .iter()
+        .map(|i| instr_tokens(i, &inputs, &prefix));
     let stores = outputs
         .iter()
         .zip(&program.outputs)
         .flat_map(|((n, _), slots)| {
-            let inputs = &inputs;
+            let (inputs, prefix) = (&inputs, &prefix);
             slots.iter().enumerate().map(move |(k, &slot)| {
                 let k = Literal::usize_unsuffixed(k);
-                let v = slot_tokens(slot, inputs);
+                let v = slot_tokens(slot, inputs, prefix);
                 quote!(#n[#k] = #v;)
             })
         });

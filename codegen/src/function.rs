@@ -123,7 +123,8 @@ impl<'g> Function<'g> {
             if !is_identifier(name) {
                 return Err(err_name(name));
             }
-            if !names.insert(name.as_str()) {
+            // `r#x` and `x` are the same identifier.
+            if !names.insert(unraw(name)) {
                 return Err(Error::DuplicateName {
                     function: self.name.clone(),
                     name: name.clone(),
@@ -173,7 +174,13 @@ impl<'g> Function<'g> {
     }
 }
 
-/// Whether `s` is a plain (non-keyword) Rust identifier.
+/// Whether `s` is a plain (non-keyword) Rust identifier, exactly (the
+/// tokenizer would accept `" x"` or `"x // c"` as `x`).
 fn is_identifier(s: &str) -> bool {
-    syn::parse_str::<syn::Ident>(s).is_ok()
+    syn::parse_str::<syn::Ident>(s).is_ok_and(|id| id == s)
+}
+
+/// An identifier without its raw prefix `r#`.
+pub(crate) fn unraw(name: &str) -> &str {
+    name.strip_prefix("r#").unwrap_or(name)
 }

@@ -118,6 +118,8 @@ pub struct Jacobian<'g> {
     values: Vec<Expr<'g>>,
     pattern: SparsityPattern,
     mode: JacobianMode,
+    /// The constant zero of the graph, for the structural zeros.
+    zero: Expr<'g>,
 }
 
 impl<'g> Jacobian<'g> {
@@ -137,13 +139,10 @@ impl<'g> Jacobian<'g> {
     }
 
     /// Entry `(row, col)`, zero where structurally zero.
-    ///
-    /// # Panics
-    /// If the Jacobian has no values at all and so cannot name its graph.
     pub fn get(&self, row: usize, col: usize) -> Expr<'g> {
         match self.pattern.position(row, col) {
             Some(k) => self.values[k],
-            None => self.values[0].graph().constant(0.0),
+            None => self.zero,
         }
     }
 }
@@ -257,6 +256,7 @@ impl Graph {
             values,
             pattern: SparsityPattern::from_sorted(m, n, &entries),
             mode,
+            zero: self.expr(zero),
         }
     }
 

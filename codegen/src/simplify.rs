@@ -45,13 +45,15 @@ pub(crate) fn add(ar: &mut Arena, a: NodeId, b: NodeId) -> NodeId {
         (Some(0.0), None) => return b,
         (None, Some(0.0)) => return a,
         (Some(x), None) => {
-            if let Some((rest, y)) = add_with_constant(ar, b) {
+            if let Some((rest, y)) = add_with_constant(ar, b).filter(|&(_, y)| (x + y).is_finite())
+            {
                 let c = ar.constant(x + y);
                 return add(ar, rest, c);
             }
         }
         (None, Some(y)) => {
-            if let Some((rest, x)) = add_with_constant(ar, a) {
+            if let Some((rest, x)) = add_with_constant(ar, a).filter(|&(_, x)| (x + y).is_finite())
+            {
                 let c = ar.constant(x + y);
                 return add(ar, rest, c);
             }
@@ -60,7 +62,7 @@ pub(crate) fn add(ar: &mut Arena, a: NodeId, b: NodeId) -> NodeId {
     }
     let (ca, base_a) = split_coefficient(ar, a);
     let (cb, base_b) = split_coefficient(ar, b);
-    if base_a == base_b && konst(ar, base_a).is_none() {
+    if base_a == base_b && konst(ar, base_a).is_none() && (ca + cb).is_finite() {
         let c = ar.constant(ca + cb);
         return mul(ar, c, base_a);
     }
@@ -111,7 +113,7 @@ pub(crate) fn mul(ar: &mut Arena, a: NodeId, b: NodeId) -> NodeId {
     // Pull constant factors outward so that they combine.
     let (ca, base_a) = split_coefficient(ar, a);
     let (cb, base_b) = split_coefficient(ar, b);
-    if ca != 1.0 || cb != 1.0 {
+    if (ca != 1.0 || cb != 1.0) && combinable(ca, cb) {
         let m = mul(ar, base_a, base_b);
         return scale(ar, ca * cb, m);
     }
@@ -147,12 +149,18 @@ fn scale(ar: &mut Arena, c: f64, x: NodeId) -> NodeId {
     match ar.node(x) {
         Node::Neg(y) => scale(ar, -c, y),
         Node::Mul(p, q) => match (konst(ar, p), konst(ar, q)) {
-            (Some(d), _) => scale(ar, c * d, q),
-            (_, Some(d)) => scale(ar, c * d, p),
+            (Some(d), _) if combinable(c, d) => scale(ar, c * d, q),
+            (_, Some(d)) if combinable(c, d) => scale(ar, c * d, p),
             _ => intern_scaled(ar, c, x),
         },
         _ => intern_scaled(ar, c, x),
     }
+}
+
+/// Whether `c · (d · x)` may become `(c · d) · x`: only if `c · d` neither
+/// overflows nor underflows (`1e-200 · (1e-200 · x)` is not `0 · x`).
+fn combinable(c: f64, d: f64) -> bool {
+    (c * d).is_normal()
 }
 
 fn intern_scaled(ar: &mut Arena, c: f64, x: NodeId) -> NodeId {
