@@ -70,7 +70,10 @@ struct RawLimits {
 }
 
 #[derive(Deserialize, Clone, Copy)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "a number b (the range [-b, b]) or a range [min, max]"
+)]
 enum Bound {
     Symmetric(f64),
     Range([f64; 2]),
@@ -111,30 +114,61 @@ impl Source<'_> {
         }
     }
 
-    /// The dotted field name of the key on the line holding `offset`.
-    fn field_at(&self, offset: usize) -> String {
+    /// The dotted path of the field at `offset`: the table header above it
+    /// (`stages[1]` for the second `[[stages]]`), the key of its line and the
+    /// key inside an inline table. With `missing`, the path of the table
+    /// that lacks the field `missing`, then `missing`.
+    fn field_at(&self, offset: usize, missing: Option<&str>) -> String {
         let start = offset.min(self.text.len());
         let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
         let line_end = self.text[start..]
             .find('\n')
             .map_or(self.text.len(), |i| start + i);
         let line = &self.text[line_start..line_end];
-        let table = self.text[..line_start]
+        let head = &self.text[line_start..start];
+        let mut path: Vec<String> = self.table_at(line_end).into_iter().collect();
+        // A missing field is reported at the start of its table: a header,
+        // an inline table, or (for the root) the first key.
+        let table_start = missing.is_some() && head.trim().is_empty();
+        if !line.trim_start().starts_with('[') && !table_start {
+            if let Some((key, _)) = line.split_once('=') {
+                path.push(key.trim().to_owned());
+            }
+            if let Some(open) = head.rfind('{') {
+                let entry = head[open + 1..].rsplit(',').next().unwrap_or_default();
+                let inline = match entry.split_once('=') {
+                    Some((key, _)) => key.trim(),
+                    None => {
+                        let rest = &self.text[start..];
+                        let end = rest
+                            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+                            .unwrap_or(rest.len());
+                        &rest[..end]
+                    }
+                };
+                if !inline.is_empty() {
+                    path.push(inline.to_owned());
+                }
+            }
+        }
+        path.extend(missing.map(str::to_owned));
+        path.join(".")
+    }
+
+    /// The table header at or above the line that ends at `line_end`, with
+    /// the index of an array of tables (`stages[2]`).
+    fn table_at(&self, line_end: usize) -> Option<String> {
+        let headers = self.text[..line_end]
             .lines()
-            .rev()
-            .map(str::trim)
-            .find(|l| l.starts_with('['))
-            .map(|l| l.trim_matches(|c| c == '[' || c == ']').to_owned());
-        let key = line
-            .split('=')
-            .next()
-            .map(str::trim)
-            .filter(|k| !k.starts_with('['));
-        match (table, key) {
-            (Some(t), Some(k)) if !k.is_empty() => format!("{t}.{k}"),
-            (Some(t), _) => t,
-            (None, Some(k)) => k.to_owned(),
-            (None, None) => String::new(),
+            .map(|l| l.split('#').next().unwrap_or_default().trim())
+            .filter(|l| l.starts_with('['));
+        let last = headers.clone().next_back()?;
+        let name = last.trim_matches(|c| c == '[' || c == ']').trim();
+        if last.starts_with("[[") {
+            let index = headers.filter(|l| *l == last).count() - 1;
+            Some(format!("{name}[{index}]"))
+        } else {
+            Some(name.to_owned())
         }
     }
 }
@@ -174,7 +208,11 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Chain, ConfigError> {
     let src = Source { file, text };
     let raw: RawConfig = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        src.error(span.clone(), &src.field_at(span.start), e.message().trim())
+        let message = e.message().trim();
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|m| m.split('`').next());
+        src.error(span.clone(), &src.field_at(span.start, missing), message)
     })?;
     let mut builder = Chain::builder(raw.name.get_ref());
     let mut stage_kinds = Vec::new();
@@ -257,40 +295,34 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Chain, ConfigError> {
             None => builder.stage(stage),
         };
     }
-    let kinds: BTreeMap<String, DofKind> = raw
+    // The DoF names of each stage, as the chain will name them.
+    let stage_names: Vec<Vec<(String, DofKind)>> = raw
         .stages
         .get_ref()
         .iter()
         .zip(&stage_kinds)
-        .flat_map(|(st, dofs)| {
-            let names = st.get_ref().names.as_ref().map(|n| n.get_ref().clone());
+        .map(|(st, dofs)| {
+            let names = st.get_ref().names.as_ref().map(|n| n.get_ref());
             dofs.iter()
                 .enumerate()
-                .map(move |(i, (name, kind))| {
-                    let name = names
-                        .as_ref()
-                        .and_then(|n| n.get(i).cloned())
-                        .unwrap_or_else(|| name.clone());
-                    (name, *kind)
+                .map(|(i, (name, kind))| {
+                    let name = names.and_then(|n| n.get(i)).unwrap_or(name);
+                    (name.clone(), *kind)
                 })
-                .collect::<Vec<_>>()
+                .collect()
         })
         .collect();
+    let kinds: BTreeMap<&str, DofKind> = stage_names
+        .iter()
+        .flatten()
+        .map(|(name, kind)| (name.as_str(), *kind))
+        .collect();
     for (name, lim) in raw.limits.get_ref() {
-        let scale = match kinds.get(name) {
+        // Limits of a DoF the chain lacks are reported by `build`, after the
+        // errors of the stages themselves (rename counts, invalid names).
+        let scale = match kinds.get(name.as_str()) {
             Some(DofKind::Rotational) => std::f64::consts::PI / 180.0,
-            Some(DofKind::Translational) => 1.0,
-            None => {
-                let known: Vec<&str> = kinds.keys().map(String::as_str).collect();
-                return Err(src.error(
-                    lim.span(),
-                    &format!("limits.{name}"),
-                    format!(
-                        "unknown DoF `{name}`: the chain's DoFs are {}",
-                        known.join(", ")
-                    ),
-                ));
-            }
+            _ => 1.0,
         };
         let l = lim.get_ref();
         builder = builder.limits(
@@ -312,11 +344,40 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Chain, ConfigError> {
         let names: Vec<&str> = order.get_ref().iter().map(String::as_str).collect();
         builder = builder.dof_order(&names);
     }
-    builder.build().map_err(|e| locate(&src, &raw, e))
+    builder
+        .build()
+        .map_err(|e| locate(&src, &raw, &stage_names, e))
 }
 
-/// Attaches the position of the offending field to a chain error.
-fn locate(src: &Source<'_>, raw: &RawConfig, err: ChainError) -> ConfigError {
+/// Attaches the position of the offending field to a chain error;
+/// `stage_names` holds the DoF names of each stage.
+fn locate(
+    src: &Source<'_>,
+    raw: &RawConfig,
+    stage_names: &[Vec<(String, DofKind)>],
+    err: ChainError,
+) -> ConfigError {
+    let stages = raw.stages.get_ref();
+    // The `occurrence`-th stage (counting from 0) that names DoF `name`.
+    let stage_site = |name: &str, occurrence: usize| -> Option<(Span<usize>, String)> {
+        let k = stage_names
+            .iter()
+            .enumerate()
+            .flat_map(|(k, names)| names.iter().filter(|(n, _)| n == name).map(move |_| k))
+            .nth(occurrence)?;
+        let st = stages[k].get_ref();
+        let (span, what) = match (&st.names, &st.name) {
+            (Some(n), _) => (n.span(), "names"),
+            (None, Some(n)) => (n.span(), "name"),
+            (None, None) => (st.kind.span(), "kind"),
+        };
+        Some((span, format!("stages[{k}].{what}")))
+    };
+    let dof_order = || {
+        raw.dof_order
+            .as_ref()
+            .map(|o| (o.span(), "dof_order".to_owned()))
+    };
     let limit_span = |dof: &str, what: &str| -> Option<(Span<usize>, String)> {
         let lim = raw.limits.get_ref().get(dof)?;
         let l = lim.get_ref();
@@ -336,6 +397,20 @@ fn locate(src: &Source<'_>, raw: &RawConfig, err: ChainError) -> ConfigError {
         ChainError::NonFinite { field } if field.starts_with("crp_offset") => {
             raw.crp_offset.as_ref().map(|r| (r.span(), field.clone()))
         }
+        ChainError::NonFinite { field } if field == "offset" => {
+            stages.iter().enumerate().find_map(|(k, st)| {
+                let st = st.get_ref();
+                [("translation", &st.translation), ("rotation", &st.rotation)]
+                    .into_iter()
+                    .find_map(|(what, v)| {
+                        let v = v.as_ref()?;
+                        v.get_ref()
+                            .iter()
+                            .any(|x| !x.is_finite())
+                            .then(|| (v.span(), format!("stages[{k}].{what}")))
+                    })
+            })
+        }
         ChainError::NonFinite { field } => {
             field.split_once('.').and_then(|(d, w)| limit_span(d, w))
         }
@@ -344,12 +419,42 @@ fn locate(src: &Source<'_>, raw: &RawConfig, err: ChainError) -> ConfigError {
             .as_ref()
             .map(|g| (g.span(), "gravity".to_owned())),
         ChainError::MissingLimits { name } => Some((raw.limits.span(), format!("limits.{name}"))),
-        ChainError::UnknownDof { .. } | ChainError::MissingFromOrder { .. } => raw
-            .dof_order
-            .as_ref()
-            .map(|o| (o.span(), "dof_order".to_owned())),
+        ChainError::UnknownDof { name } => match raw.limits.get_ref().get(name) {
+            Some(lim) => Some((lim.span(), format!("limits.{name}"))),
+            None => dof_order(),
+        },
+        ChainError::MissingFromOrder { .. } => dof_order(),
+        ChainError::DuplicateDof { name } => stage_site(name, 1).or_else(dof_order),
+        ChainError::InvalidDofName { name } => stage_site(name, 0),
+        ChainError::RenameCount { .. } => {
+            stages
+                .iter()
+                .zip(stage_names)
+                .enumerate()
+                .find_map(|(k, (st, dofs))| {
+                    let names = st.get_ref().names.as_ref()?;
+                    (names.get_ref().len() != dofs.len())
+                        .then(|| (names.span(), format!("stages[{k}].names")))
+                })
+        }
+        ChainError::AxisNotUnit { dof, .. } => stages.iter().enumerate().find_map(|(k, st)| {
+            let st = st.get_ref();
+            let axis = st.axis.as_ref()?;
+            (st.name.as_ref()?.get_ref() == dof).then(|| (axis.span(), format!("stages[{k}].axis")))
+        }),
         _ => None,
     }
     .unwrap_or_else(|| (raw.stages.span(), "stages".to_owned()));
-    src.error(span, &field, err.to_string())
+    let message = match &err {
+        ChainError::UnknownDof { name } if raw.limits.get_ref().contains_key(name) => {
+            let known: Vec<&str> = stage_names
+                .iter()
+                .flatten()
+                .map(|(n, _)| n.as_str())
+                .collect();
+            format!("{err}: the chain's DoFs are {}", known.join(", "))
+        }
+        _ => err.to_string(),
+    };
+    src.error(span, &field, message)
 }
