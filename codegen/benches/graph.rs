@@ -1,6 +1,7 @@
 //! Graph building, Jacobians, emission, tape compilation and evaluation on
-//! a chain of 40 rotations about fixed pseudo-random axes, with its time
-//! derivative: outputs `R(q)` and `Ṙ(q, q̇)` (18), inputs `q, q̇` (80).
+//! a chain of 24 rotations about fixed pseudo-random axes, with its time
+//! derivative: outputs `R(q)` and `Ṙ(q, q̇)` (18), inputs `q, q̇` (48); about
+//! 5,000 nodes before the Jacobian.
 //!
 //! A Jacobian needs a graph that does not yet hold it (hash-consing would
 //! make a second one nearly free), so the Jacobian benchmarks build the
@@ -14,7 +15,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 #[path = "../tests/common/rng.rs"]
 mod rng;
 
-const LINKS: usize = 40;
+const LINKS: usize = 24;
 
 type Mat<'g> = [[Expr<'g>; 3]; 3];
 
