@@ -1,0 +1,68 @@
+//! The chain hot path allocates nothing: generated code (through
+//! `GeneratedChain`) and tape chains, after set-up.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use kinematics_gen::{Preset, TapeChain, Variant};
+use mpc::{Chain, GeneratedChain};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+/// One test only: the counter is global, and a test running beside it on
+/// another thread would be counted too.
+#[test]
+fn chain_evaluation_allocates_nothing() {
+    let seen = allocations_during(|| {
+        std::hint::black_box(vec![1u8; 64]);
+    });
+    assert!(seen >= 1, "the counter sees allocations");
+    for preset in Preset::ALL {
+        for variant in Variant::ALL {
+            let generated = GeneratedChain::new(preset, variant);
+            let mut tape = TapeChain::new(&preset.chain(), variant).unwrap();
+            let n = generated.dof();
+            let (q, qd, qdd) = (vec![0.1; n], vec![0.2; n], vec![0.3; n]);
+            let mut y = [0.0; 6];
+            let mut jac = vec![0.0; generated.jacobian_rows().len()];
+            let mut mrp_jac = vec![0.0; generated.mrp().unwrap().jacobian_rows().len()];
+            let mut tape_jac = vec![0.0; tape.pattern().nnz()];
+            let count = allocations_during(|| {
+                for _ in 0..100 {
+                    generated.eval(&q, &qd, &qdd, &mut y);
+                    generated.eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut jac);
+                    generated.mrp().unwrap().eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut mrp_jac);
+                    std::hint::black_box(generated.outputs(&q, &qd, &qdd));
+                    tape.eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut tape_jac);
+                    std::hint::black_box(tape.eval(&q, &qd, &qdd));
+                }
+            });
+            assert_eq!(count, 0, "{preset} {variant}: {count} allocations");
+            assert!(y.iter().all(|v| v.is_finite()));
+        }
+    }
+}
