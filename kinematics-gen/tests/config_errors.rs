@@ -291,9 +291,15 @@ fn duplicate_dof_names() {
     );
     // The second stage that uses the name is the one to change.
     let e = error_of(&text);
+    let second = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| *l == r#"name = "rail""#)
+        .nth(1)
+        .map(|(i, _)| i + 1);
     assert_eq!(
-        (e.line, e.column, e.field.as_str()),
-        (11, 8, "stages[1].name")
+        (Some(e.line), e.column, e.field.as_str()),
+        (second, 8, "stages[1].name")
     );
     assert_eq!(e.message, "DoF name `rail` is used twice");
     let order = r#"dof_order = ["rail", "rail", "x_h", "y_h", "z_h", "phi", "theta", "psi"]"#;
