@@ -82,7 +82,6 @@ fn operands(ar: &Arena, node: Node) -> Vec<NodeId> {
     match node {
         Node::Add(a, b) => match (ar.node(a), ar.node(b)) {
             (Node::Neg(_), Node::Neg(_)) => vec![a, b],
-            (Node::Const(_), _) | (_, Node::Const(_)) => vec![a, b],
             (_, Node::Neg(c)) => vec![a, c],
             (Node::Neg(c), _) => vec![b, c],
             _ => vec![a, b],
@@ -151,6 +150,8 @@ impl Lowering<'_> {
             Node::Var(_) => unreachable!("variables are bound before lowering"),
             Node::Add(a, b) => match (ar.node(a), ar.node(b)) {
                 (Node::Neg(_), Node::Neg(_)) => self.binary(BinOp::Add, self.slot(a), self.slot(b)),
+                (_, Node::Neg(c)) => self.binary(BinOp::Sub, self.slot(a), self.slot(c)),
+                (Node::Neg(c), _) => self.binary(BinOp::Sub, self.slot(b), self.slot(c)),
                 // `x + (-c)` is exactly `x - c`.
                 (Node::Const(_), _) | (_, Node::Const(_)) => {
                     let (x, c) = if ar.node(a).as_const().is_some() {
@@ -165,8 +166,6 @@ impl Lowering<'_> {
                         _ => self.binary(BinOp::Add, self.slot(x), self.slot(c)),
                     }
                 }
-                (_, Node::Neg(c)) => self.binary(BinOp::Sub, self.slot(a), self.slot(c)),
-                (Node::Neg(c), _) => self.binary(BinOp::Sub, self.slot(b), self.slot(c)),
                 _ => self.binary(BinOp::Add, self.slot(a), self.slot(b)),
             },
             Node::Mul(a, b) => self.binary(BinOp::Mul, self.slot(a), self.slot(b)),

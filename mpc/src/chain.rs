@@ -51,4 +51,48 @@ pub trait Chain {
         y: &mut [f64; 6],
         jac: &mut [f64],
     );
+    /// The same chain with its outputs taken at the motion reference point
+    /// (MRP, CRP offset `r = 0`), or `None` (the default) if the chain does
+    /// not offer it. Used by `Mode::Mrp`, which plans on the MRP outputs and
+    /// so ignores the CRP offset; the returned chain must have the same DoF,
+    /// names and limits.
+    fn mrp(&self) -> Option<&dyn Chain> {
+        None
+    }
+}
+
+/// A shared reference to a chain is a chain, so one chain value can drive
+/// both a controller and a simulated plant.
+impl<T: Chain + ?Sized> Chain for &T {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn dof_names(&self) -> &[&str] {
+        (**self).dof_names()
+    }
+    fn limits(&self) -> &Limits {
+        (**self).limits()
+    }
+    fn jacobian_rows(&self) -> &[usize] {
+        (**self).jacobian_rows()
+    }
+    fn jacobian_cols(&self) -> &[usize] {
+        (**self).jacobian_cols()
+    }
+    fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64; 6]) {
+        (**self).eval(q, qd, qdd, y)
+    }
+    fn eval_with_jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64; 6],
+        jac: &mut [f64],
+    ) {
+        (**self).eval_with_jacobian(q, qd, qdd, y, jac)
+    }
+    fn mrp(&self) -> Option<&dyn Chain> {
+        (**self).mrp()
+    }
 }

@@ -3,5 +3,32 @@
 #![warn(missing_docs)]
 
 mod chain;
+mod command;
+mod csc;
+mod cueing;
+mod error;
+mod generated;
+mod integrator;
+mod metrics;
+mod mpc;
+mod objective;
+mod plan;
+mod problem;
+mod safety;
+mod settings;
+mod simulate;
+mod state;
+mod washout;
 
 pub use chain::{Chain, Limits};
+pub use command::{Command, FallbackAction, FallbackReason, QpFailure, Status};
+pub use cueing::MotionCueing;
+pub use error::Error;
+pub use generated::{presets, GeneratedChain, MrpChain};
+pub use metrics::Metrics;
+pub use mpc::{Mpc, Stats};
+pub use plan::Plan;
+pub use settings::{Mode, Settings, SettingsBuilder, Weights};
+pub use simulate::{simulate, Record, Simulation};
+pub use state::{State, MAX_DOF};
+pub use washout::{Washout, WashoutSettings};

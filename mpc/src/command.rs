@@ -1,0 +1,129 @@
+//! The output of one controller step: accelerations and a status.
+
+use crate::state::MAX_DOF;
+
+/// Accelerations `qdd` to apply for one step, with how they were obtained.
+///
+/// `qdd` always lies within the chain's acceleration limits and, from a
+/// state inside the safe set, keeps the state inside it (see
+/// [`crate::Mpc`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command {
+    qdd: [f64; MAX_DOF],
+    dof: usize,
+    status: Status,
+    qp_solves: u32,
+    solver_iterations: u32,
+}
+
+impl Command {
+    pub(crate) fn new(qdd: &[f64], status: Status, qp_solves: u32, solver_iterations: u32) -> Self {
+        let mut c = Command {
+            qdd: [0.0; MAX_DOF],
+            dof: qdd.len(),
+            status,
+            qp_solves,
+            solver_iterations,
+        };
+        c.qdd[..qdd.len()].copy_from_slice(qdd);
+        c
+    }
+
+    /// Commanded accelerations, one per DoF (m/s², rad/s²).
+    pub fn qdd(&self) -> &[f64] {
+        &self.qdd[..self.dof]
+    }
+
+    /// How the command was obtained.
+    pub fn status(&self) -> Status {
+        self.status
+    }
+
+    /// QPs solved in this step (1 in RTI and LTI, up to the SQP limit).
+    pub fn qp_solves(&self) -> u32 {
+        self.qp_solves
+    }
+
+    /// Interior-point iterations summed over this step's QPs.
+    pub fn solver_iterations(&self) -> u32 {
+        self.solver_iterations
+    }
+}
+
+/// Outcome of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Status {
+    /// The planned command was applied (for the washout filter: the filter's
+    /// command).
+    Solved,
+    /// Clarabel reached only its reduced tolerances; the plan passed the
+    /// safety check and was applied.
+    ReducedAccuracy,
+    /// The plan could not be used; a safe substitute was applied.
+    Fallback {
+        /// Why the plan was not used.
+        reason: FallbackReason,
+        /// What was applied instead.
+        action: FallbackAction,
+    },
+}
+
+impl Status {
+    /// `true` for [`Status::Fallback`].
+    pub fn is_fallback(&self) -> bool {
+        matches!(self, Status::Fallback { .. })
+    }
+}
+
+/// Why a step fell back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FallbackReason {
+    /// Clarabel did not solve the QP.
+    SolverFailed(QpFailure),
+    /// The deadline passed before a QP was solved.
+    DeadlineMiss,
+    /// Reference sample `sample` (a row of the window) has a NaN or infinite
+    /// entry; the whole window is rejected.
+    NonFiniteReference {
+        /// Row index in the reference window.
+        sample: usize,
+    },
+    /// The reference window has no rows.
+    EmptyReference,
+    /// The state has the wrong number of DoF.
+    StateDimension {
+        /// DoF of the chain.
+        expected: usize,
+        /// DoF of the state.
+        got: usize,
+    },
+    /// The planned (or filter) command would leave the safe set.
+    UnsafeCommand,
+}
+
+/// Clarabel outcomes that count as a failed QP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum QpFailure {
+    /// Primal or dual infeasible (e.g. the state is already unsafe).
+    Infeasible,
+    /// Iteration limit reached.
+    MaxIterations,
+    /// Numerical error or insufficient progress.
+    Numerical,
+}
+
+/// The safe substitute applied on a fallback.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FallbackAction {
+    /// The next input of the previous plan (it passed the safety check, or,
+    /// with a wrong-sized state, could not be checked).
+    PreviousPlan,
+    /// Full deceleration of every DoF toward rest, within the limits.
+    Brake,
+    /// Zero acceleration (wrong-sized state and no previous plan).
+    Zero,
+}

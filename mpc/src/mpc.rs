@@ -1,0 +1,491 @@
+//! The MPC: shift, linearise, update the QP in place, solve, check, apply.
+
+use std::time::Instant;
+
+use crate::chain::Chain;
+use crate::command::{Command, FallbackAction, FallbackReason, Status};
+use crate::cueing::MotionCueing;
+use crate::error::Error;
+use crate::objective::Objective;
+use crate::plan::{Plan, Trajectory};
+use crate::problem::{Problem, QpOutcome};
+use crate::safety::Envelope;
+use crate::settings::{Mode, Settings};
+use crate::state::{State, MAX_DOF};
+
+/// Counters since construction (or [`Mpc::reset`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Steps that fell back (see [`Status::Fallback`]).
+    pub fallbacks: u64,
+    /// QPs solved.
+    pub qp_solves: u64,
+    /// Interior-point iterations over all QPs.
+    pub solver_iterations: u64,
+}
+
+/// Model-predictive motion cueing on a [`Chain`].
+///
+/// Each [`Mpc::step`] shifts the previous plan by one step, rolls it out
+/// from the measured state (the linearisation trajectory), linearises the
+/// outputs `y = [f_crp, ω]` along it with the chain's sparse Jacobian,
+/// writes the Jacobian and offsets into the fixed-pattern QP (see the
+/// crate docs for the formulation), solves it with Clarabel and applies
+/// the first input if it is admissible (within the acceleration limits and
+/// keeping the next state stoppable inside the position and velocity
+/// limits). Otherwise it falls back to the next input of the shifted
+/// previous plan if that is admissible, else to full braking, and counts
+/// the fallback. From a stoppable state braking is always admissible, so
+/// the motion system never leaves its limits.
+///
+/// The reference window holds rows `[f_x, f_y, f_z, ω_x, ω_y, ω_z]` at the
+/// driver's head (body frame; m/s², rad/s) sampled at `dt`, row 0 being the
+/// current sample. Rows beyond `N` are ignored; with fewer than `N` rows the
+/// last row is held for the rest of the horizon. An empty window or one
+/// whose first `min(len, N)` rows contain a non-finite value is rejected:
+/// the step falls back with [`FallbackReason::EmptyReference`] or
+/// [`FallbackReason::NonFiniteReference`] naming the first bad row.
+///
+/// `step` does not allocate (after `new`) apart from what Clarabel's solve
+/// allocates internally; see the crate docs.
+///
+/// # Example
+///
+/// ```
+/// # use mpc::{Chain, Limits};
+/// # struct Point(Limits);
+/// # impl Chain for Point {
+/// #     fn dof(&self) -> usize { 1 }
+/// #     fn dof_names(&self) -> &[&str] { &["x"] }
+/// #     fn limits(&self) -> &Limits { &self.0 }
+/// #     fn jacobian_rows(&self) -> &[usize] { &[0] }
+/// #     fn jacobian_cols(&self) -> &[usize] { &[2] }
+/// #     fn eval(&self, _: &[f64], _: &[f64], a: &[f64], y: &mut [f64; 6]) { *y = [a[0], 0.0, 9.81, 0.0, 0.0, 0.0]; }
+/// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
+/// # }
+/// # let limits = Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
+/// use mpc::{Mpc, Settings, State, Status};
+/// let mut mpc = Mpc::new(Point(limits), Settings::default()).unwrap();
+/// let reference = [[0.5, 0.0, 9.81, 0.0, 0.0, 0.0]];
+/// let cmd = mpc.step(&State::neutral(1).unwrap(), &reference);
+/// assert_eq!(cmd.status(), Status::Solved);
+/// assert!(cmd.qdd()[0] > 0.0 && cmd.qdd()[0] <= 5.0);
+/// ```
+pub struct Mpc<C: Chain> {
+    chain: C,
+    settings: Settings,
+    envelope: Envelope,
+    objective: Objective,
+    problem: Problem,
+    /// Fixed linearisation of [`Mode::Lti`].
+    lti: Option<Lti>,
+    /// The last accepted plan, shifted once per step since.
+    plan: Trajectory,
+    /// Leading inputs of `plan` that were planned (not padding).
+    plan_valid: usize,
+    /// Command applied before `plan` was made.
+    plan_prev: [f64; MAX_DOF],
+    lin: Trajectory,
+    trial: Trajectory,
+    best: Trajectory,
+    refs: Vec<[f64; 6]>,
+    outputs: Vec<[f64; 6]>,
+    jac: Vec<f64>,
+    qdd_scale: [f64; MAX_DOF],
+    u_prev: [f64; MAX_DOF],
+    stats: Stats,
+}
+
+struct Lti {
+    y0: [f64; 6],
+    jac: Vec<f64>,
+    rest: Trajectory,
+}
+
+/// Accepted optimiser result.
+struct Optimum {
+    reduced: bool,
+}
+
+impl<C: Chain> Mpc<C> {
+    /// Validates the chain (limits, Jacobian pattern, MRP sibling for
+    /// [`Mode::Mrp`]) and builds the QP.
+    pub fn new(chain: C, settings: Settings) -> Result<Self, Error> {
+        let n = chain.dof();
+        if n > MAX_DOF {
+            return Err(Error::TooManyDof {
+                dof: n,
+                max: MAX_DOF,
+            });
+        }
+        if chain.dof_names().len() != n {
+            return Err(Error::DimensionMismatch {
+                what: "dof_names",
+                expected: n,
+                got: chain.dof_names().len(),
+            });
+        }
+        let envelope = Envelope::new(chain.limits(), chain.dof_names(), settings.dt())?;
+        if settings.mode() == Mode::Mrp {
+            let mrp = chain.mrp().ok_or(Error::MrpUnavailable)?;
+            if mrp.dof() != n {
+                return Err(Error::MrpMismatch { what: "dof" });
+            }
+            if mrp.dof_names() != chain.dof_names() {
+                return Err(Error::MrpMismatch { what: "dof_names" });
+            }
+            if mrp.limits() != chain.limits() {
+                return Err(Error::MrpMismatch { what: "limits" });
+            }
+        }
+        let model = model_of(&chain, settings.mode());
+        validate_pattern(model)?;
+        let objective = Objective::new(&settings, &envelope);
+        let zeros = [0.0; MAX_DOF];
+        let mut y0 = [0.0; 6];
+        let mut jac = vec![0.0; model.jacobian_rows().len()];
+        model.eval_with_jacobian(&zeros[..n], &zeros[..n], &zeros[..n], &mut y0, &mut jac);
+        let problem = Problem::new(
+            &settings,
+            &envelope,
+            &objective,
+            model.jacobian_rows(),
+            model.jacobian_cols(),
+            &y0,
+            &jac,
+        )?;
+        let horizon = settings.horizon();
+        let lti = (settings.mode() == Mode::Lti).then(|| Lti {
+            y0,
+            jac: jac.clone(),
+            rest: Trajectory::new(n, horizon),
+        });
+        let mut qdd_scale = [1.0; MAX_DOF];
+        for (i, s) in qdd_scale.iter_mut().enumerate().take(n) {
+            *s = envelope.half_ranges(i).2;
+        }
+        Ok(Mpc {
+            chain,
+            envelope,
+            objective,
+            problem,
+            lti,
+            plan: Trajectory::new(n, horizon),
+            plan_valid: 0,
+            plan_prev: [0.0; MAX_DOF],
+            lin: Trajectory::new(n, horizon),
+            trial: Trajectory::new(n, horizon),
+            best: Trajectory::new(n, horizon),
+            refs: vec![[0.0; 6]; horizon],
+            outputs: vec![[0.0; 6]; horizon],
+            jac,
+            qdd_scale,
+            u_prev: [0.0; MAX_DOF],
+            stats: Stats::default(),
+            settings,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The chain.
+    pub fn chain(&self) -> &C {
+        &self.chain
+    }
+
+    /// Counters.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// The current plan.
+    pub fn plan(&self) -> Plan<'_> {
+        Plan::new(&self.plan)
+    }
+
+    /// Forgets the plan, the last command and the counters.
+    pub fn reset(&mut self) {
+        let (n, horizon) = (self.envelope.dof(), self.settings.horizon());
+        self.plan = Trajectory::new(n, horizon);
+        self.plan_valid = 0;
+        self.plan_prev = [0.0; MAX_DOF];
+        self.u_prev = [0.0; MAX_DOF];
+        self.stats = Stats::default();
+    }
+
+    /// The MPC cost (see [`crate::Weights`]) of the current plan against
+    /// `reference` (a window as for [`Mpc::step`]), evaluated on the
+    /// nonlinear model chain (the MRP chain in [`Mode::Mrp`]). Diagnostic;
+    /// it may allocate. Returns NaN for an empty or non-finite window.
+    pub fn plan_cost(&self, reference: &[[f64; 6]]) -> f64 {
+        let mut refs = vec![[0.0; 6]; self.settings.horizon()];
+        if fill_window(&mut refs, reference).is_err() {
+            return f64::NAN;
+        }
+        let mut outputs = vec![[0.0; 6]; self.settings.horizon()];
+        eval_outputs(
+            model_of(&self.chain, self.settings.mode()),
+            &self.plan,
+            &mut outputs,
+        );
+        let n = self.envelope.dof();
+        self.objective
+            .evaluate(&self.plan, &outputs, &refs, &self.plan_prev[..n])
+    }
+
+    /// One control step from the measured `state` (see the type docs).
+    pub fn step(&mut self, state: &State, reference: &[[f64; 6]]) -> Command {
+        let start = Instant::now();
+        let n = self.envelope.dof();
+        self.stats.steps += 1;
+        self.plan.shift();
+        self.plan_valid = self.plan_valid.saturating_sub(1);
+        if state.dof() != n {
+            return self.blind_fallback(FallbackReason::StateDimension {
+                expected: n,
+                got: state.dof(),
+            });
+        }
+        self.plan.rollout(state, self.settings.dt());
+        if let Err(reason) = fill_window(&mut self.refs, reference) {
+            return self.fallback(state, reason, 0, 0);
+        }
+        if let Some(budget) = self.settings.deadline() {
+            self.problem.arm_deadline(start + budget);
+        }
+        self.problem.set_initial_state(state);
+        self.problem.set_previous_input(&self.u_prev[..n]);
+        for (k, r) in self.refs.iter().enumerate() {
+            self.problem.set_reference(k, r);
+        }
+        let (result, solves, iterations) = self.optimise(state, start);
+        let reduced = match result {
+            Ok(Optimum { reduced }) => reduced,
+            Err(reason) => return self.fallback(state, reason, solves, iterations),
+        };
+        let mut u = [0.0; MAX_DOF];
+        u[..n].copy_from_slice(self.best.qdd(0));
+        self.envelope.clamp(&mut u[..n]);
+        if !self.envelope.is_admissible(state, &u[..n]) {
+            return self.fallback(state, FallbackReason::UnsafeCommand, solves, iterations);
+        }
+        std::mem::swap(&mut self.plan, &mut self.best);
+        self.plan_valid = self.settings.horizon();
+        self.plan_prev = self.u_prev;
+        let status = if reduced {
+            Status::ReducedAccuracy
+        } else {
+            Status::Solved
+        };
+        self.finish(&u[..n], status, solves, iterations)
+    }
+
+    /// Solves one QP (RTI, LTI, MRP) or iterates (SQP) into `self.best`.
+    fn optimise(
+        &mut self,
+        state: &State,
+        start: Instant,
+    ) -> (Result<Optimum, FallbackReason>, u32, u32) {
+        let mode = self.settings.mode();
+        let dt = self.settings.dt();
+        let max_qps = if mode == Mode::Sqp {
+            self.settings.sqp_max_iterations()
+        } else {
+            1
+        };
+        self.lin.copy_from(&self.plan);
+        let (mut solves, mut iterations) = (0, 0);
+        let mut best: Option<(Optimum, f64)> = None;
+        let mut failure = FallbackReason::DeadlineMiss;
+        while solves < max_qps {
+            self.linearise(state);
+            let (outcome, its) = self.problem.solve(mode != Mode::Lti);
+            solves += 1;
+            iterations += its;
+            let reduced = match outcome {
+                QpOutcome::Solved => false,
+                QpOutcome::Reduced => true,
+                QpOutcome::Deadline => break,
+                QpOutcome::Failed(f) => {
+                    failure = FallbackReason::SolverFailed(f);
+                    break;
+                }
+            };
+            self.problem.read_inputs(&mut self.trial);
+            self.trial.rollout(state, dt);
+            if mode != Mode::Sqp {
+                std::mem::swap(&mut self.best, &mut self.trial);
+                best = Some((Optimum { reduced }, 0.0));
+                break;
+            }
+            let cost = self.cost_of_trial();
+            if best.as_ref().is_none_or(|(_, c)| cost < *c) {
+                self.best.copy_from(&self.trial);
+                best = Some((Optimum { reduced }, cost));
+            }
+            let change = self.trial.max_input_change(&self.lin, &self.qdd_scale);
+            std::mem::swap(&mut self.lin, &mut self.trial);
+            let late = self
+                .settings
+                .deadline()
+                .is_some_and(|budget| start.elapsed() >= budget);
+            if change < self.settings.sqp_tolerance() || late {
+                break;
+            }
+        }
+        (best.map(|(o, _)| o).ok_or(failure), solves, iterations)
+    }
+
+    /// Writes the linearisation of every stage along `self.lin` (or the
+    /// fixed one of LTI) into the QP.
+    fn linearise(&mut self, state: &State) {
+        if let Some(lti) = &self.lti {
+            // A and the offsets of later stages are fixed; stage 0 carries x0.
+            self.problem
+                .set_stage(0, &lti.y0, &lti.jac, &lti.rest, state);
+            return;
+        }
+        let model = model_of(&self.chain, self.settings.mode());
+        for k in 0..self.settings.horizon() {
+            let mut y = [0.0; 6];
+            model.eval_with_jacobian(
+                self.lin.q(k),
+                self.lin.qd(k),
+                self.lin.qdd(k),
+                &mut y,
+                &mut self.jac,
+            );
+            self.problem.set_stage(k, &y, &self.jac, &self.lin, state);
+        }
+    }
+
+    fn cost_of_trial(&mut self) -> f64 {
+        eval_outputs(
+            model_of(&self.chain, self.settings.mode()),
+            &self.trial,
+            &mut self.outputs,
+        );
+        let n = self.envelope.dof();
+        self.objective
+            .evaluate(&self.trial, &self.outputs, &self.refs, &self.u_prev[..n])
+    }
+
+    fn fallback(
+        &mut self,
+        state: &State,
+        reason: FallbackReason,
+        solves: u32,
+        iterations: u32,
+    ) -> Command {
+        let n = self.envelope.dof();
+        let mut u = [0.0; MAX_DOF];
+        let action = if self.plan_valid > 0 && self.envelope.is_admissible(state, self.plan.qdd(0))
+        {
+            u[..n].copy_from_slice(self.plan.qdd(0));
+            FallbackAction::PreviousPlan
+        } else {
+            self.envelope.brake(state, &mut u[..n]);
+            FallbackAction::Brake
+        };
+        self.stats.fallbacks += 1;
+        self.finish(
+            &u[..n],
+            Status::Fallback { reason, action },
+            solves,
+            iterations,
+        )
+    }
+
+    /// Fallback without a usable state: the previous plan unchecked, or zero.
+    fn blind_fallback(&mut self, reason: FallbackReason) -> Command {
+        let n = self.envelope.dof();
+        let mut u = [0.0; MAX_DOF];
+        let action = if self.plan_valid > 0 {
+            u[..n].copy_from_slice(self.plan.qdd(0));
+            FallbackAction::PreviousPlan
+        } else {
+            FallbackAction::Zero
+        };
+        self.stats.fallbacks += 1;
+        self.finish(&u[..n], Status::Fallback { reason, action }, 0, 0)
+    }
+
+    fn finish(&mut self, u: &[f64], status: Status, solves: u32, iterations: u32) -> Command {
+        self.u_prev[..u.len()].copy_from_slice(u);
+        self.stats.qp_solves += u64::from(solves);
+        self.stats.solver_iterations += u64::from(iterations);
+        Command::new(u, status, solves, iterations)
+    }
+}
+
+impl<C: Chain> MotionCueing for Mpc<C> {
+    fn dt(&self) -> f64 {
+        self.settings.dt()
+    }
+
+    fn step(&mut self, state: &State, reference: &[[f64; 6]]) -> Command {
+        Mpc::step(self, state, reference)
+    }
+}
+
+/// The chain the MPC plans on: the MRP sibling in [`Mode::Mrp`] (checked
+/// to exist in [`Mpc::new`]), else the chain itself.
+fn model_of<C: Chain>(chain: &C, mode: Mode) -> &dyn Chain {
+    match (mode, chain.mrp()) {
+        (Mode::Mrp, Some(mrp)) => mrp,
+        _ => chain,
+    }
+}
+
+fn eval_outputs(model: &dyn Chain, traj: &Trajectory, outputs: &mut [[f64; 6]]) {
+    for (k, y) in outputs.iter_mut().enumerate() {
+        model.eval(traj.q(k), traj.qd(k), traj.qdd(k), y);
+    }
+}
+
+/// Copies `reference` into the horizon window `refs`, holding the last row.
+fn fill_window(refs: &mut [[f64; 6]], reference: &[[f64; 6]]) -> Result<(), FallbackReason> {
+    let used = reference.len().min(refs.len());
+    if used == 0 {
+        return Err(FallbackReason::EmptyReference);
+    }
+    if let Some(sample) = reference[..used]
+        .iter()
+        .position(|row| row.iter().any(|x| !x.is_finite()))
+    {
+        return Err(FallbackReason::NonFiniteReference { sample });
+    }
+    for (k, r) in refs.iter_mut().enumerate() {
+        *r = reference[k.min(used - 1)];
+    }
+    Ok(())
+}
+
+fn validate_pattern(chain: &dyn Chain) -> Result<(), Error> {
+    let (rows, cols) = (chain.jacobian_rows(), chain.jacobian_cols());
+    let ncols = 3 * chain.dof();
+    if rows.len() != cols.len() {
+        return Err(Error::DimensionMismatch {
+            what: "jacobian_cols",
+            expected: rows.len(),
+            got: cols.len(),
+        });
+    }
+    let mut seen = vec![false; 6 * ncols];
+    for (index, (&row, &col)) in rows.iter().zip(cols).enumerate() {
+        if row >= 6 || col >= ncols || std::mem::replace(&mut seen[row * ncols + col], true) {
+            return Err(Error::InvalidJacobianPattern {
+                index,
+                row,
+                col,
+                cols: ncols,
+            });
+        }
+    }
+    Ok(())
+}

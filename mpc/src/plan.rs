@@ -1,0 +1,139 @@
+//! Trajectories over the horizon: states `x_0..x_N`, inputs `u_0..u_{N−1}`.
+
+use crate::integrator;
+use crate::state::State;
+
+/// Flat storage of a horizon trajectory, allocated once.
+#[derive(Clone, Debug)]
+pub(crate) struct Trajectory {
+    dof: usize,
+    horizon: usize,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+impl Trajectory {
+    /// All-zero trajectory.
+    pub fn new(dof: usize, horizon: usize) -> Self {
+        Trajectory {
+            dof,
+            horizon,
+            q: vec![0.0; (horizon + 1) * dof],
+            qd: vec![0.0; (horizon + 1) * dof],
+            qdd: vec![0.0; horizon * dof],
+        }
+    }
+
+    pub fn q(&self, k: usize) -> &[f64] {
+        &self.q[k * self.dof..(k + 1) * self.dof]
+    }
+
+    pub fn qd(&self, k: usize) -> &[f64] {
+        &self.qd[k * self.dof..(k + 1) * self.dof]
+    }
+
+    pub fn qdd(&self, k: usize) -> &[f64] {
+        &self.qdd[k * self.dof..(k + 1) * self.dof]
+    }
+
+    pub fn qdd_mut(&mut self, k: usize) -> &mut [f64] {
+        &mut self.qdd[k * self.dof..(k + 1) * self.dof]
+    }
+
+    /// Drops the first input and repeats the last one (moving the tail
+    /// forward leaves the last block in place).
+    pub fn shift(&mut self) {
+        self.qdd.copy_within(self.dof.., 0);
+    }
+
+    /// Recomputes the states from `x0` by exact integration of the inputs.
+    pub fn rollout(&mut self, x0: &State, dt: f64) {
+        let n = self.dof;
+        self.q[..n].copy_from_slice(x0.q());
+        self.qd[..n].copy_from_slice(x0.qd());
+        for k in 0..self.horizon {
+            for i in 0..n {
+                let j = k * n + i;
+                let (q1, qd1) = integrator::step(self.q[j], self.qd[j], self.qdd[j], dt);
+                self.q[j + n] = q1;
+                self.qd[j + n] = qd1;
+            }
+        }
+    }
+
+    /// Copies another trajectory of the same shape.
+    pub fn copy_from(&mut self, other: &Trajectory) {
+        self.q.copy_from_slice(&other.q);
+        self.qd.copy_from_slice(&other.qd);
+        self.qdd.copy_from_slice(&other.qdd);
+    }
+
+    /// Largest `|qdd − other.qdd| / scale_i` over the horizon.
+    pub fn max_input_change(&self, other: &Trajectory, scale: &[f64]) -> f64 {
+        self.qdd
+            .iter()
+            .zip(&other.qdd)
+            .enumerate()
+            .map(|(j, (a, b))| (a - b).abs() / scale[j % self.dof])
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Read-only view of the MPC's current plan: states `x_0..=x_N` (with
+/// `x_0` the state of the last step) and inputs `u_0..u_{N−1}` (with `u_0`
+/// the optimiser's first input; after a fallback the plan is the shifted
+/// previous one).
+///
+/// # Example
+///
+/// ```
+/// # use mpc::{Chain, Limits};
+/// # struct Point(Limits);
+/// # impl Chain for Point {
+/// #     fn dof(&self) -> usize { 1 }
+/// #     fn dof_names(&self) -> &[&str] { &["x"] }
+/// #     fn limits(&self) -> &Limits { &self.0 }
+/// #     fn jacobian_rows(&self) -> &[usize] { &[0] }
+/// #     fn jacobian_cols(&self) -> &[usize] { &[2] }
+/// #     fn eval(&self, _: &[f64], _: &[f64], a: &[f64], y: &mut [f64; 6]) { *y = [a[0], 0.0, 9.81, 0.0, 0.0, 0.0]; }
+/// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
+/// # }
+/// # let limits = Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
+/// use mpc::{Mpc, Settings, State};
+/// let mut mpc = Mpc::new(Point(limits), Settings::builder().horizon(10).build().unwrap()).unwrap();
+/// mpc.step(&State::neutral(1).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
+/// let plan = mpc.plan();
+/// assert_eq!(plan.horizon(), 10);
+/// assert!(plan.q(10)[0] > 0.0); // it accelerated forward
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Plan<'a> {
+    traj: &'a Trajectory,
+}
+
+impl<'a> Plan<'a> {
+    pub(crate) fn new(traj: &'a Trajectory) -> Self {
+        Plan { traj }
+    }
+
+    /// Horizon `N`.
+    pub fn horizon(&self) -> usize {
+        self.traj.horizon
+    }
+
+    /// Positions at step `k ∈ 0..=N`.
+    pub fn q(&self, k: usize) -> &'a [f64] {
+        self.traj.q(k)
+    }
+
+    /// Velocities at step `k ∈ 0..=N`.
+    pub fn qd(&self, k: usize) -> &'a [f64] {
+        self.traj.qd(k)
+    }
+
+    /// Inputs at step `k ∈ 0..N`.
+    pub fn qdd(&self, k: usize) -> &'a [f64] {
+        self.traj.qdd(k)
+    }
+}
