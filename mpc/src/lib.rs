@@ -14,10 +14,14 @@ mod mpc;
 mod objective;
 mod plan;
 mod problem;
+mod reference;
+mod reference_input;
 mod safety;
+mod scenario;
 mod settings;
 mod simulate;
 mod state;
+mod vehicle;
 mod washout;
 
 pub use chain::{Chain, Limits};
@@ -28,7 +32,13 @@ pub use generated::{presets, GeneratedChain, MrpChain};
 pub use metrics::Metrics;
 pub use mpc::{Mpc, Stats};
 pub use plan::Plan;
+pub use reference::{Reference, ReferenceError};
+pub use reference_input::{
+    read_reference, read_reference_csv, write_reference_csv, ReferenceInputError,
+};
+pub use scenario::{ParseScenarioError, Scenario};
 pub use settings::{Mode, Settings, SettingsBuilder, Weights};
 pub use simulate::{simulate, Record, Simulation};
 pub use state::{State, MAX_DOF};
+pub use vehicle::{Pose, Trajectory};
 pub use washout::{Washout, WashoutSettings};
