@@ -26,6 +26,8 @@ pub enum Command {
     Bench(BenchArgs),
     /// Reproduce the paper's simulations (Figs. 4-6) and compare variants.
     Paper(PaperArgs),
+    /// Run motion cueing in closed loop on a scenario or a CSV file.
+    Cue(CueArgs),
     /// Compare kinematic models or cueing modes.
     #[command(subcommand)]
     Compare(CompareCommand),
@@ -143,6 +145,62 @@ pub struct PaperArgs {
     #[arg(long, default_value = "out/paper", value_name = "DIR")]
     pub out: PathBuf,
     /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_mode(s: &str) -> Result<cuegen::cue::CueMode, String> {
+    s.parse()
+}
+
+fn parse_scenario(s: &str) -> Result<mpc::Scenario, String> {
+    s.parse()
+        .map_err(|e: mpc::ParseScenarioError| e.to_string())
+}
+
+/// Where the vehicle motion comes from.
+#[derive(Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
+pub struct ReferenceArgs {
+    /// A built-in scenario: corner, lane-change, braking, slalom, urban.
+    #[arg(long, value_parser = parse_scenario)]
+    pub scenario: Option<mpc::Scenario>,
+    /// A CSV file with columns t,f_x,f_y,f_z,omega_x,omega_y,omega_z (SI units,
+    /// specific force including gravity, at the driver's head).
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+}
+
+/// Controller settings shared by `cue` and `compare cueing`.
+#[derive(Args, Debug, Clone)]
+pub struct ControllerArgs {
+    /// Controller step, s (default: the MPC default).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// MPC horizon in steps (default: the MPC default).
+    #[arg(long)]
+    pub horizon: Option<usize>,
+}
+
+/// Arguments of `cuegen cue`.
+#[derive(Args, Debug)]
+pub struct CueArgs {
+    /// The chain.
+    #[command(flatten)]
+    pub chain: ChainSource,
+    /// The vehicle motion.
+    #[command(flatten)]
+    pub reference: ReferenceArgs,
+    /// rti (default), sqp, lti, mrp or washout.
+    #[arg(long, default_value = "rti", value_parser = parse_mode)]
+    pub mode: cuegen::cue::CueMode,
+    /// Controller settings.
+    #[command(flatten)]
+    pub controller: ControllerArgs,
+    /// Directory for the CSV file and plots.
+    #[arg(long, default_value = "out/cue", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
 }

@@ -3,5 +3,6 @@
 #![warn(missing_docs)]
 
 pub mod compare;
+pub mod cue;
 pub mod forcing;
 pub mod paper;

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod compare_kinematics;
+pub mod cue;
 pub mod eval;
 pub mod generate;
 pub mod paper;
