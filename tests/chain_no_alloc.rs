@@ -55,7 +55,13 @@ fn chain_evaluation_allocates_nothing() {
                 for _ in 0..100 {
                     generated.eval(&q, &qd, &qdd, &mut y);
                     generated.eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut jac);
-                    generated.mrp().unwrap().eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut mrp_jac);
+                    generated.mrp().unwrap().eval_with_jacobian(
+                        &q,
+                        &qd,
+                        &qdd,
+                        &mut y,
+                        &mut mrp_jac,
+                    );
                     std::hint::black_box(generated.outputs(&q, &qd, &qdd));
                     tape.eval_with_jacobian(&q, &qd, &qdd, &mut y, &mut tape_jac);
                     std::hint::black_box(tape.eval(&q, &qd, &qdd));
