@@ -16,6 +16,7 @@ mod plan;
 mod problem;
 mod reference;
 mod reference_input;
+mod runtime_chain;
 mod safety;
 mod scenario;
 mod settings;
@@ -36,6 +37,7 @@ pub use reference::{Reference, ReferenceError};
 pub use reference_input::{
     read_reference, read_reference_csv, write_reference_csv, ReferenceInputError,
 };
+pub use runtime_chain::RuntimeChain;
 pub use scenario::{ParseScenarioError, Scenario};
 pub use settings::{Mode, Settings, SettingsBuilder, Weights};
 pub use simulate::{simulate, Record, Simulation};
