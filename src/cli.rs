@@ -39,6 +39,28 @@ pub enum CompareCommand {
     /// The `paper` and `small-angle` variants against `exact` over amplitude
     /// sweeps of the rotational DoFs.
     Kinematics(CompareKinematicsArgs),
+    /// Every cueing mode on every scenario in closed loop.
+    Cueing(CompareCueingArgs),
+}
+
+/// Arguments of `cuegen compare cueing`.
+#[derive(Args, Debug)]
+pub struct CompareCueingArgs {
+    /// Only this preset (default: every preset).
+    #[arg(long, value_parser = parse_preset)]
+    pub preset: Option<Preset>,
+    /// Only this scenario (default: every scenario).
+    #[arg(long, value_parser = parse_scenario)]
+    pub scenario: Option<mpc::Scenario>,
+    /// Controller settings.
+    #[command(flatten)]
+    pub controller: ControllerArgs,
+    /// Directory for CSV files and plots.
+    #[arg(long, default_value = "out/compare", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// An optional chain: a preset or a configuration file (default: every

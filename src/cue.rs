@@ -157,3 +157,19 @@ pub fn run(
         &initial,
     ))
 }
+
+/// Steps whose fallback was caused by Clarabel not solving the QP.
+pub fn solver_failures(sim: &Simulation) -> usize {
+    sim.records()
+        .iter()
+        .filter(|r| {
+            matches!(
+                r.status,
+                mpc::Status::Fallback {
+                    reason: mpc::FallbackReason::SolverFailed(_),
+                    ..
+                }
+            )
+        })
+        .count()
+}

@@ -4,5 +4,7 @@
 
 pub mod compare;
 pub mod cue;
+pub mod cueing_comparison;
+pub mod false_cues;
 pub mod forcing;
 pub mod paper;

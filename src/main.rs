@@ -21,6 +21,7 @@ fn main() -> std::process::ExitCode {
         cli::Command::Compare(cli::CompareCommand::Kinematics(args)) => {
             cmd::compare_kinematics::run(&args)
         }
+        cli::Command::Compare(cli::CompareCommand::Cueing(args)) => cmd::compare_cueing::run(&args),
     };
     match result {
         Ok(text) => {

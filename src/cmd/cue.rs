@@ -65,22 +65,6 @@ struct CueJson {
     solver: SolverJson,
 }
 
-/// Solver failures: fallbacks because Clarabel did not solve the QP.
-pub fn solver_failures(sim: &Simulation) -> usize {
-    sim.records()
-        .iter()
-        .filter(|r| {
-            matches!(
-                r.status,
-                mpc::Status::Fallback {
-                    reason: mpc::FallbackReason::SolverFailed(_),
-                    ..
-                }
-            )
-        })
-        .count()
-}
-
 fn us(d: std::time::Duration) -> f64 {
     d.as_secs_f64() * 1e6
 }
@@ -248,7 +232,7 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
                 step_us_p50: us(m.step_time_p50),
                 step_us_p99: us(m.step_time_p99),
                 step_us_max: us(m.step_time_max),
-                failures: solver_failures(&sim),
+                failures: cue::solver_failures(&sim),
             },
         };
         return serde_json::to_string(&json)
@@ -264,7 +248,7 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
         s.horizon(),
         m.limit_violations,
         m.fallbacks,
-        solver_failures(&sim)
+        cue::solver_failures(&sim)
     );
     let _ = writeln!(
         out,
