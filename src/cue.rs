@@ -141,20 +141,23 @@ pub fn controller<'c>(
     }
 }
 
-/// Runs `mode` on `chain` over `reference` from the neutral state.
+/// Runs `mode` on `chain` over `reference` from the neutral state, calling
+/// `progress(k)` after step `k`.
 pub fn run(
     chain: &dyn Chain,
     reference: &Reference,
     mode: CueMode,
     settings: &SettingsBuilder,
+    progress: &mut dyn FnMut(usize),
 ) -> Result<Simulation, mpc::Error> {
     let mut c = controller(chain, mode, settings)?;
     let initial = State::neutral(chain.dof())?;
-    Ok(mpc::simulate(
+    Ok(mpc::simulate_with_progress(
         chain,
         c.as_mut(),
         reference.samples(),
         &initial,
+        progress,
     ))
 }
 

@@ -40,7 +40,7 @@ pub use reference_input::{
 pub use runtime_chain::RuntimeChain;
 pub use scenario::{ParseScenarioError, Scenario};
 pub use settings::{Mode, Settings, SettingsBuilder, Weights};
-pub use simulate::{simulate, Record, Simulation};
+pub use simulate::{simulate, simulate_with_progress, Record, Simulation};
 pub use state::{State, MAX_DOF};
 pub use vehicle::{Pose, Trajectory};
 pub use washout::{Washout, WashoutSettings};

@@ -97,6 +97,17 @@ pub fn simulate(
     reference: &[[f64; 6]],
     initial: &State,
 ) -> Simulation {
+    simulate_with_progress(plant, cueing, reference, initial, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress(k)` after step `k` (for progress bars).
+pub fn simulate_with_progress(
+    plant: &dyn Chain,
+    cueing: &mut dyn MotionCueing,
+    reference: &[[f64; 6]],
+    initial: &State,
+    progress: &mut dyn FnMut(usize),
+) -> Simulation {
     let n = plant.dof();
     let dt = cueing.dt();
     let mut state = *initial;
@@ -124,6 +135,7 @@ pub fn simulate(
         }
         state =
             State::new(&q[..n], &qd[..n]).expect("exact integration of finite commands is finite");
+        progress(k);
     }
     Simulation {
         dt,

@@ -5,6 +5,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use cuegen::cue::{self, CueMode, ReferenceSource};
+use indicatif::{ProgressBar, ProgressStyle};
 use mpc::{Chain, Metrics, Settings, SettingsBuilder, Simulation};
 use plot::{Figure, LineStyle, Series};
 use serde::Serialize;
@@ -187,8 +188,16 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
         .map_err(|e| CliError::Input(e.to_string()))?;
     let source = reference_source(&args.reference);
     let reference = source.load(s.dt()).map_err(CliError::Input)?;
-    let sim = cue::run(chain.as_ref(), &reference, args.mode, &builder)
-        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    let bar = ProgressBar::new(reference.len() as u64).with_style(
+        ProgressStyle::with_template("closed loop [{bar:30}] {pos}/{len} steps {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let sim = cue::run(chain.as_ref(), &reference, args.mode, &builder, &mut |_| {
+        bar.inc(1)
+    })
+    .map_err(|e| CliError::Runtime(e.to_string()))?;
+    bar.finish_and_clear();
     let m = sim.metrics();
     let chain_name = match (&args.chain.preset, &args.chain.config) {
         (Some(p), _) => p.name().to_owned(),
