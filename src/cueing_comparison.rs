@@ -55,8 +55,8 @@ pub fn compare_cueing(
         .map(|&(preset, scenario, mode)| {
             let chain = cue::load_chain(Some(preset), None)?;
             let reference = ReferenceSource::Scenario(scenario).load(dt)?;
-            let sim =
-                cue::run(chain.as_ref(), &reference, mode, settings).map_err(|e| e.to_string())?;
+            let sim = cue::run(chain.as_ref(), &reference, mode, settings, &mut |_| {})
+                .map_err(|e| e.to_string())?;
             let y: Vec<[f64; 6]> = sim.records().iter().map(|r| r.y).collect();
             let y_ref: Vec<[f64; 6]> = sim.records().iter().map(|r| r.y_ref).collect();
             let run = CueingRun {
