@@ -255,3 +255,64 @@ fn paper_variant_drops_the_transport_terms_of_commanded_slides() {
         );
     }
 }
+
+/// Negative coordinate axes (the generator's signed coordinate path),
+/// renamed hexapod DoFs and a DoF order that reverses the stage order: a
+/// hexapod named `hx … yaw`, a revolute joint about `−y`, a prismatic joint
+/// along `−z`; `R_IB = R_hex Rot(−e_y, a)`, `p = p_h + R_IB (−e_z) s`.
+#[test]
+fn negative_axes_renamed_and_reordered_dofs() {
+    let chain = chain(
+        r#"name = "reversed"
+crp_offset = [0.2, 0.1, -0.5]
+dof_order = ["drop", "nod", "yaw", "pitch", "roll", "hz", "hy", "hx"]
+[[stages]]
+kind = "hexapod"
+names = ["hx", "hy", "hz", "roll", "pitch", "yaw"]
+[[stages]]
+kind = "revolute"
+name = "nod"
+axis = [0, -1, 0]
+[[stages]]
+kind = "prismatic"
+name = "drop"
+axis = [0, 0, -1]
+[limits]
+hx = { position = 0.3, velocity = 0.6, acceleration = 5.0 }
+hy = { position = 0.3, velocity = 0.6, acceleration = 5.0 }
+hz = { position = 0.3, velocity = 0.6, acceleration = 5.0 }
+roll = { position = 25.0, velocity = 40.0, acceleration = 300.0 }
+pitch = { position = 25.0, velocity = 40.0, acceleration = 300.0 }
+yaw = { position = 25.0, velocity = 40.0, acceleration = 300.0 }
+nod = { position = 45.0, velocity = 50.0, acceleration = 200.0 }
+drop = { position = 0.4, velocity = 0.5, acceleration = 4.0 }
+"#,
+    );
+    let mut tape = TapeChain::new(&chain, Variant::Exact).unwrap();
+    let r = Vector3::from(chain.crp_offset());
+    let mut rng = Rng::new(5);
+    let mut worst: f64 = 0.0;
+    for _ in 0..STATES {
+        let [q, qd, qdd] = state(&chain, &mut rng);
+        // q = [drop, nod, yaw, pitch, roll, hz, hy, hx]; the hexapod's own
+        // order is [hx, hy, hz, roll, pitch, yaw].
+        let hex = |x: &[f64]| vec![x[7], x[6], x[5], x[4], x[3], x[2]];
+        let (hq, hqd, hqdd) = (hex(&q), hex(&qd), hex(&qdd));
+        let down = -Vector3::z();
+        let rt = rotation(ChainKind::Hexapod, &hq, &hqd, &hqdd).then(RotationTrajectory::about(
+            -Vector3::y(),
+            q[1],
+            qd[1],
+            qdd[1],
+        ));
+        let slide = PointTrajectory {
+            p: down * q[0],
+            v: down * qd[0],
+            a: down * qdd[0],
+        };
+        let path = mrp(ChainKind::Hexapod, &hq, &hqd, &hqdd).plus(&rt.apply(&slide));
+        let want = rigid_body(&rt, &path, r, chain.gravity());
+        worst = worst.max(assert_outputs("reversed", &tape.eval(&q, &qd, &qdd), &want));
+    }
+    println!("reversed: max |tape - reference| = {worst:e}");
+}
