@@ -316,3 +316,33 @@ drop = { position = 0.4, velocity = 0.5, acceleration = 4.0 }
     }
     println!("reversed: max |tape - reference| = {worst:e}");
 }
+
+/// Config units: rotational limits are degrees (deg, deg/s, deg/s²) and
+/// become radians; translational limits stay in m, m/s, m/s²; a number `b`
+/// is `[−b, b]`, a pair is `[min, max]`.
+#[test]
+fn config_rotations_are_in_degrees() {
+    let chain = chain(
+        r#"name = "units"
+[[stages]]
+kind = "prismatic"
+name = "rail"
+axis = [1, 0, 0]
+[[stages]]
+kind = "revolute"
+name = "turn"
+axis = [0, 0, 1]
+[limits]
+rail = { position = [-1.5, 2.0], velocity = 1.5, acceleration = 4.0 }
+turn = { position = [-90.0, 180.0], velocity = 45.0, acceleration = 360.0 }
+"#,
+    );
+    let [rail, turn] = [0, 1].map(|i| chain.dofs()[i].limits);
+    assert_eq!((rail.position.min, rail.position.max), (-1.5, 2.0));
+    assert_eq!((rail.velocity.min, rail.velocity.max), (-1.5, 1.5));
+    assert_eq!(rail.acceleration.max, 4.0);
+    let pi = std::f64::consts::PI;
+    assert_eq!((turn.position.min, turn.position.max), (-pi / 2.0, pi));
+    assert_eq!(turn.velocity.max, pi / 4.0);
+    assert_eq!(turn.acceleration.max, 2.0 * pi);
+}
