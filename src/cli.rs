@@ -197,7 +197,7 @@ pub struct ReferenceArgs {
 #[derive(Args, Debug, Clone)]
 pub struct ControllerArgs {
     /// Controller step, s (default: the MPC default).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// MPC horizon in steps (default: the MPC default).
     #[arg(long)]

@@ -1,0 +1,205 @@
+//! Bad input on the command line: each case exits with code 2 and a message
+//! that names the place and what would be valid.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn cuegen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cuegen"))
+        .args(args)
+        .output()
+        .expect("cuegen runs")
+}
+
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cuegen-cli-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Asserts exit code 2 and that stderr contains every `needle`.
+fn fails_with(args: &[&str], needles: &[&str]) {
+    let out = cuegen(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{n}` not in: {err}");
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?}: nothing on stdout on error"
+    );
+}
+
+#[test]
+fn unknown_preset_lists_the_valid_ones() {
+    fails_with(
+        &["eval", "--preset", "ruby"],
+        &["unknown preset `ruby`", "sapphire-space"],
+    );
+}
+
+#[test]
+fn unknown_variant_lists_the_valid_ones() {
+    fails_with(
+        &["eval", "--preset", "hexapod", "--variant", "fast"],
+        &["unknown variant `fast`", "small-angle"],
+    );
+}
+
+#[test]
+fn preset_and_config_are_exclusive() {
+    fails_with(
+        &["eval", "--preset", "hexapod", "--config", "x.toml"],
+        &["cannot be used with"],
+    );
+}
+
+#[test]
+fn wrong_number_of_positions_names_the_dofs() {
+    fails_with(
+        &["eval", "--preset", "hexapod", "--q", "1,2"],
+        &["--q: 2 values given", "6 DoFs", "x_h,y_h,z_h,phi,theta,psi"],
+    );
+}
+
+#[test]
+fn non_numeric_position_names_the_value() {
+    fails_with(
+        &["eval", "--preset", "hexapod", "--qd", "0,0,abc,0,0,0"],
+        &["--qd: value 3 (`abc`) is not a number"],
+    );
+}
+
+#[test]
+fn non_finite_position_is_rejected() {
+    fails_with(
+        &["eval", "--preset", "hexapod", "--qdd", "0,0,0,inf,0,0"],
+        &["--qdd: value 4 (phi) must be finite"],
+    );
+}
+
+#[test]
+fn missing_config_file_names_the_path() {
+    fails_with(
+        &["eval", "--config", "/nonexistent/sim.toml"],
+        &["/nonexistent/sim.toml"],
+    );
+}
+
+#[test]
+fn config_error_names_file_line_and_field() {
+    let path = temp_file(
+        "bad-range.toml",
+        "name = \"t\"\n[[stages]]\nkind = \"yaw-drive\"\n[limits]\npsi_d = { position = [10, -10], velocity = 60, acceleration = 120 }\n",
+    );
+    let p = path.to_str().unwrap();
+    fails_with(
+        &["eval", "--config", p],
+        &[&format!("{p}:5:"), "limits.psi_d.position", "min"],
+    );
+}
+
+#[test]
+fn unknown_stage_in_config() {
+    let path = temp_file(
+        "bad-stage.toml",
+        "name = \"t\"\n[[stages]]\nkind = \"gantry\"\n[limits]\n",
+    );
+    let p = path.to_str().unwrap();
+    fails_with(
+        &["generate", "--config", p],
+        &[&format!("{p}:3:"), "unknown stage `gantry`", "hexapod"],
+    );
+}
+
+#[test]
+fn unknown_scenario_lists_the_valid_ones() {
+    fails_with(
+        &["cue", "--preset", "hexapod", "--scenario", "drift"],
+        &["drift", "lane-change"],
+    );
+}
+
+#[test]
+fn csv_without_gravity_is_rejected_with_its_line() {
+    let path = temp_file(
+        "no-gravity.csv",
+        "t,f_x,f_y,f_z,omega_x,omega_y,omega_z\n0,0,0,0,0,0,0\n1,0.5,0,0,0,0,0\n2,0,0,0,0,0,0\n",
+    );
+    let p = path.to_str().unwrap();
+    fails_with(
+        &["cue", "--preset", "hexapod", "--input", p],
+        &[p, "f_z", "gravity"],
+    );
+}
+
+#[test]
+fn csv_with_decreasing_time_names_the_line() {
+    let path = temp_file(
+        "time.csv",
+        "t,f_x,f_y,f_z,omega_x,omega_y,omega_z\n0,0,0,9.81,0,0,0\n1,0,0,9.81,0,0,0\n0.5,0,0,9.81,0,0,0\n",
+    );
+    let p = path.to_str().unwrap();
+    fails_with(
+        &["cue", "--preset", "hexapod", "--input", p],
+        &[&format!("{p}:4"), "t"],
+    );
+}
+
+#[test]
+fn invalid_controller_step_is_an_input_error() {
+    fails_with(
+        &[
+            "cue",
+            "--preset",
+            "hexapod",
+            "--scenario",
+            "corner",
+            "--dt",
+            "-0.1",
+        ],
+        &["dt"],
+    );
+}
+
+#[test]
+fn bench_rejects_non_positive_duration() {
+    fails_with(
+        &["bench", "--seconds", "0"],
+        &["--seconds must be positive"],
+    );
+}
+
+#[test]
+fn missing_subcommand_is_a_usage_error() {
+    let out = cuegen(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("Usage"));
+}
+
+#[test]
+fn closed_stdout_is_not_an_error() {
+    // `cuegen eval … | head -1`: the pipe closes early; the tool still
+    // exits 0 without a panic message.
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cuegen"))
+        .args(["eval", "--preset", "sapphire-space"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
