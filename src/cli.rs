@@ -28,6 +28,9 @@ pub enum Command {
     Paper(PaperArgs),
     /// Run motion cueing in closed loop on a scenario or a CSV file.
     Cue(CueArgs),
+    /// Long closed-loop run (urban scenario on repeat): failures, limits,
+    /// step-time drift and memory.
+    Soak(SoakArgs),
     /// Compare kinematic models or cueing modes.
     #[command(subcommand)]
     Compare(CompareCommand),
@@ -222,6 +225,26 @@ pub struct CueArgs {
     /// Directory for the CSV file and plots.
     #[arg(long, default_value = "out/cue", value_name = "DIR")]
     pub out: PathBuf,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `cuegen soak`.
+#[derive(Args, Debug)]
+pub struct SoakArgs {
+    /// Only this preset (default: every preset).
+    #[arg(long, value_parser = parse_preset)]
+    pub preset: Option<Preset>,
+    /// Simulated minutes per preset.
+    #[arg(long, default_value_t = 60)]
+    pub minutes: usize,
+    /// rti (default), sqp, lti, mrp or washout.
+    #[arg(long, default_value = "rti", value_parser = parse_mode)]
+    pub mode: cuegen::cue::CueMode,
+    /// Controller settings (the soak default step is 0.01 s: 100 Hz).
+    #[command(flatten)]
+    pub controller: ControllerArgs,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,

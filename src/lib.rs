@@ -8,3 +8,4 @@ pub mod cueing_comparison;
 pub mod false_cues;
 pub mod forcing;
 pub mod paper;
+pub mod soak;

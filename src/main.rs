@@ -18,6 +18,7 @@ fn main() -> std::process::ExitCode {
         cli::Command::Bench(args) => cmd::bench::run(&args),
         cli::Command::Paper(args) => cmd::paper::run(&args),
         cli::Command::Cue(args) => cmd::cue::run(&args),
+        cli::Command::Soak(args) => cmd::soak::run(&args),
         cli::Command::Compare(cli::CompareCommand::Kinematics(args)) => {
             cmd::compare_kinematics::run(&args)
         }

@@ -2,15 +2,20 @@
 //! `x = [q, qd]`, `u = qdd`, held constant over a step of length `dt`.
 
 /// One exact step: `q' = q + dt·qd + dt²/2·u`, `qd' = qd + dt·u`.
+///
+/// # Example
+/// ```
+/// assert_eq!(mpc::integrate(0.0, 1.0, 2.0, 0.5), (0.75, 2.0));
+/// ```
 #[inline]
-pub(crate) fn step(q: f64, qd: f64, u: f64, dt: f64) -> (f64, f64) {
+pub fn step(q: f64, qd: f64, u: f64, dt: f64) -> (f64, f64) {
     (q + dt * qd + 0.5 * dt * dt * u, qd + dt * u)
 }
 
 /// Smallest and largest position reached on `t ∈ [0, dt]` by the
 /// continuous trajectory `q + qd·t + u·t²/2` (the plant between samples).
 #[inline]
-pub(crate) fn position_range(q: f64, qd: f64, u: f64, dt: f64) -> (f64, f64) {
+pub fn position_range(q: f64, qd: f64, u: f64, dt: f64) -> (f64, f64) {
     let (q1, _) = step(q, qd, u, dt);
     let (mut lo, mut hi) = (q.min(q1), q.max(q1));
     // An interior extremum exists where the velocity changes sign.

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::Path;
 
-use cuegen::cue::{self, CueMode, ReferenceSource};
+use cuegen::cue::{self, ReferenceSource};
 use indicatif::{ProgressBar, ProgressStyle};
 use mpc::{Chain, Metrics, Settings, SettingsBuilder, Simulation};
 use plot::{Figure, LineStyle, Series};

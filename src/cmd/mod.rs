@@ -7,3 +7,4 @@ pub mod cue;
 pub mod eval;
 pub mod generate;
 pub mod paper;
+pub mod soak;
