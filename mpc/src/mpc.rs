@@ -13,6 +13,9 @@ use crate::safety::Envelope;
 use crate::settings::{Mode, Settings};
 use crate::state::{State, MAX_DOF};
 
+/// Backtracking steps of the SQP line search.
+const LINE_SEARCH_STEPS: usize = 4;
+
 /// Counters since construction (or [`Mpc::reset`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
@@ -228,14 +231,16 @@ impl<C: Chain> Mpc<C> {
             return f64::NAN;
         }
         let mut outputs = vec![[0.0; 6]; self.settings.horizon()];
-        eval_outputs(
-            model_of(&self.chain, self.settings.mode()),
+        let model = model_of(&self.chain, self.settings.mode());
+        let n = self.envelope.dof();
+        plan_cost(
+            model,
+            &self.objective,
             &self.plan,
             &mut outputs,
-        );
-        let n = self.envelope.dof();
-        self.objective
-            .evaluate(&self.plan, &outputs, &refs, &self.plan_prev[..n])
+            &refs,
+            &self.plan_prev[..n],
+        )
     }
 
     /// One control step from the measured `state` (see the type docs).
@@ -285,7 +290,15 @@ impl<C: Chain> Mpc<C> {
         self.finish(&u[..n], status, solves, iterations)
     }
 
-    /// Solves one QP (RTI, LTI, MRP) or iterates (SQP) into `self.best`.
+    /// Solves one QP (RTI, LTI, MRP) into `self.best`, or iterates (SQP).
+    ///
+    /// SQP starts from the RTI plan; each further QP solution gives a
+    /// direction from the current iterate, and a backtracking line search
+    /// on the nonlinear cost (steps 1, 1/2, 1/4, 1/8) takes the first step
+    /// that lowers it, so the cost never rises above the RTI plan's. The
+    /// constraints are linear in the inputs (dynamics, boxes) or convex and
+    /// independent of the linearisation (terminal cones), so a blend of
+    /// feasible plans is feasible. Full steps alone can cycle.
     fn optimise(
         &mut self,
         state: &State,
@@ -293,6 +306,7 @@ impl<C: Chain> Mpc<C> {
     ) -> (Result<Optimum, FallbackReason>, u32, u32) {
         let mode = self.settings.mode();
         let dt = self.settings.dt();
+        let n = self.envelope.dof();
         let max_qps = if mode == Mode::Sqp {
             self.settings.sqp_max_iterations()
         } else {
@@ -300,8 +314,8 @@ impl<C: Chain> Mpc<C> {
         };
         self.lin.copy_from(&self.plan);
         let (mut solves, mut iterations) = (0, 0);
-        let mut best: Option<(Optimum, f64)> = None;
-        let mut failure = FallbackReason::DeadlineMiss;
+        let mut result = Err(FallbackReason::DeadlineMiss);
+        let mut cost = f64::INFINITY;
         while solves < max_qps {
             self.linearise(state);
             let (outcome, its) = self.problem.solve(mode != Mode::Lti);
@@ -312,24 +326,59 @@ impl<C: Chain> Mpc<C> {
                 QpOutcome::Reduced => true,
                 QpOutcome::Deadline => break,
                 QpOutcome::Failed(f) => {
-                    failure = FallbackReason::SolverFailed(f);
+                    if result.is_err() {
+                        result = Err(FallbackReason::SolverFailed(f));
+                    }
                     break;
                 }
             };
             self.problem.read_inputs(&mut self.trial);
-            self.trial.rollout(state, dt);
-            if mode != Mode::Sqp {
+            let model = model_of(&self.chain, mode);
+            let mut change = f64::INFINITY;
+            if result.is_err() {
+                self.trial.rollout(state, dt);
                 std::mem::swap(&mut self.best, &mut self.trial);
-                best = Some((Optimum { reduced }, 0.0));
-                break;
+                result = Ok(Optimum { reduced });
+                if mode != Mode::Sqp {
+                    break;
+                }
+                cost = plan_cost(
+                    model,
+                    &self.objective,
+                    &self.best,
+                    &mut self.outputs,
+                    &self.refs,
+                    &self.u_prev[..n],
+                );
+            } else {
+                let (mut alpha, mut accepted, before) = (1.0, false, cost);
+                for _ in 0..LINE_SEARCH_STEPS {
+                    self.best.blend(&self.lin, &self.trial, alpha);
+                    self.best.rollout(state, dt);
+                    let c = plan_cost(
+                        model,
+                        &self.objective,
+                        &self.best,
+                        &mut self.outputs,
+                        &self.refs,
+                        &self.u_prev[..n],
+                    );
+                    if c < cost {
+                        cost = c;
+                        accepted = true;
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                if !accepted {
+                    self.best.copy_from(&self.lin);
+                    break;
+                }
+                let step = alpha * self.trial.max_input_change(&self.lin, &self.qdd_scale);
+                change = step.min((before - cost) / before.max(f64::MIN_POSITIVE));
+                result = Ok(Optimum { reduced });
             }
-            let cost = self.cost_of_trial();
-            if best.as_ref().is_none_or(|(_, c)| cost < *c) {
-                self.best.copy_from(&self.trial);
-                best = Some((Optimum { reduced }, cost));
-            }
-            let change = self.trial.max_input_change(&self.lin, &self.qdd_scale);
-            std::mem::swap(&mut self.lin, &mut self.trial);
+            self.lin.copy_from(&self.best);
             let late = self
                 .settings
                 .deadline()
@@ -338,7 +387,7 @@ impl<C: Chain> Mpc<C> {
                 break;
             }
         }
-        (best.map(|(o, _)| o).ok_or(failure), solves, iterations)
+        (result, solves, iterations)
     }
 
     /// Writes the linearisation of every stage along `self.lin` (or the
@@ -362,17 +411,6 @@ impl<C: Chain> Mpc<C> {
             );
             self.problem.set_stage(k, &y, &self.jac, &self.lin, state);
         }
-    }
-
-    fn cost_of_trial(&mut self) -> f64 {
-        eval_outputs(
-            model_of(&self.chain, self.settings.mode()),
-            &self.trial,
-            &mut self.outputs,
-        );
-        let n = self.envelope.dof();
-        self.objective
-            .evaluate(&self.trial, &self.outputs, &self.refs, &self.u_prev[..n])
     }
 
     fn fallback(
@@ -442,10 +480,19 @@ fn model_of<C: Chain>(chain: &C, mode: Mode) -> &dyn Chain {
     }
 }
 
-fn eval_outputs(model: &dyn Chain, traj: &Trajectory, outputs: &mut [[f64; 6]]) {
+/// Nonlinear cost of `traj` on `model`, using `outputs` as scratch.
+fn plan_cost(
+    model: &dyn Chain,
+    objective: &Objective,
+    traj: &Trajectory,
+    outputs: &mut [[f64; 6]],
+    refs: &[[f64; 6]],
+    u_prev: &[f64],
+) -> f64 {
     for (k, y) in outputs.iter_mut().enumerate() {
         model.eval(traj.q(k), traj.qd(k), traj.qdd(k), y);
     }
+    objective.evaluate(traj, outputs, refs, u_prev)
 }
 
 /// Copies `reference` into the horizon window `refs`, holding the last row.

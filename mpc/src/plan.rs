@@ -69,6 +69,13 @@ impl Trajectory {
         self.qdd.copy_from_slice(&other.qdd);
     }
 
+    /// Sets the inputs to `from + alpha·(to − from)` (states untouched).
+    pub fn blend(&mut self, from: &Trajectory, to: &Trajectory, alpha: f64) {
+        for ((u, a), b) in self.qdd.iter_mut().zip(&from.qdd).zip(&to.qdd) {
+            *u = a + alpha * (b - a);
+        }
+    }
+
     /// Largest `|qdd − other.qdd| / scale_i` over the horizon.
     pub fn max_input_change(&self, other: &Trajectory, scale: &[f64]) -> f64 {
         self.qdd

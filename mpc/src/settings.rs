@@ -12,10 +12,11 @@ pub enum Mode {
     /// solve one QP per step.
     #[default]
     Rti,
-    /// Sequential QP: re-linearise along each new plan until the input
-    /// update is below [`Settings::sqp_tolerance`] (or
-    /// [`Settings::sqp_max_iterations`]); keeps the plan with the lowest
-    /// nonlinear cost, so it is never worse than its first (RTI) iterate.
+    /// Sequential QP: re-linearise along each new plan, with a line search
+    /// on the nonlinear cost, until the step is below
+    /// [`Settings::sqp_tolerance`] (or [`Settings::sqp_max_iterations`]);
+    /// the cost only decreases, so it is never worse than its first (RTI)
+    /// iterate.
     Sqp,
     /// Linear time-invariant: linearise once about neutral at set-up.
     Lti,
@@ -175,8 +176,9 @@ impl Settings {
     pub fn sqp_max_iterations(&self) -> u32 {
         self.sqp_max_iterations
     }
-    /// SQP stops when the largest input change, relative to the
-    /// acceleration half-range, is below this.
+    /// SQP stops when an iteration lowers the cost by less than this
+    /// fraction, or changes no input by more than this fraction of its
+    /// acceleration half-range.
     pub fn sqp_tolerance(&self) -> f64 {
         self.sqp_tolerance
     }
@@ -215,7 +217,7 @@ impl Default for SettingsBuilder {
                 weights: Weights::default(),
                 tilt_rate_limit: Some(3f64.to_radians()),
                 tilt_rate_penalty: 100.0,
-                sqp_max_iterations: 10,
+                sqp_max_iterations: 20,
                 sqp_tolerance: 1e-6,
                 solver_max_iterations: 100,
                 solver_tolerance: 1e-7,
@@ -259,12 +261,13 @@ impl SettingsBuilder {
         self.inner.tilt_rate_penalty = rho;
         self
     }
-    /// SQP iterations per step, `≥ 1`. Default `10`.
+    /// SQP iterations per step, `≥ 1`. Default `20`.
     pub fn sqp_max_iterations(mut self, n: u32) -> Self {
         self.inner.sqp_max_iterations = n;
         self
     }
-    /// SQP input-change tolerance, `> 0`. Default `1e-6`.
+    /// SQP tolerance (relative cost decrease or input change), `> 0`.
+    /// Default `1e-6`.
     pub fn sqp_tolerance(mut self, tol: f64) -> Self {
         self.inner.sqp_tolerance = tol;
         self

@@ -1,0 +1,146 @@
+//! `step` allocates nothing of its own after set-up; the only allocation is
+//! Clarabel's, one per QP solve, measured here on a bare Clarabel problem.
+//!
+//! Where Clarabel 0.11.1 allocates: `DefaultInfo::reset` (info.rs:92) calls
+//! `Timers::reset_timer("solve")`, which clears the children of the
+//! "solve" timer; the first `timeit!` inside the "IP iteration" timer
+//! (`SubTimersMap::start_subtimer`, timers.rs:82) then allocates a fresh
+//! hash table (404 bytes) and the previous one is freed. No setting turns
+//! the timers off, so every `solve()` makes exactly this one allocation,
+//! whatever the problem size or iteration count (the very first solve of a
+//! solver makes one more, growing the root timer map).
+
+mod common;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};
+use common::{Hexapod, G, REST};
+use mpc::{Mode, MotionCueing, Mpc, Settings, State, Status, Washout, WashoutSettings};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts allocations (and reallocations) made on the current thread while
+/// counting is on; other test threads are not counted.
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note() {
+    if COUNTING.with(Cell::get) {
+        COUNT.with(|c| c.set(c.get() + 1));
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations<T>(f: impl FnOnce() -> T) -> (usize, T) {
+    COUNT.with(|c| c.set(0));
+    COUNTING.with(|c| c.set(true));
+    let out = f();
+    COUNTING.with(|c| c.set(false));
+    (COUNT.with(Cell::get), out)
+}
+
+/// Allocations of the first and of a later `solve()` of a small QP with
+/// the MPC's solver settings (presolve off, zeros kept, no printing).
+fn clarabel_allocations_per_solve() -> (usize, usize) {
+    // min x² + y² − x  s.t.  x + y ≤ 1, ‖(x, y)‖ ≤ 2.
+    let p = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![2.0, 2.0]);
+    let a = CscMatrix::new(
+        3,
+        2,
+        vec![0, 2, 4],
+        vec![0, 1, 0, 2],
+        vec![1.0, -1.0, 1.0, -1.0],
+    );
+    let cones = [
+        SupportedConeT::NonnegativeConeT(1),
+        SupportedConeT::SecondOrderConeT(2),
+    ];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .iterative_refinement_enable(false)
+        .build()
+        .unwrap();
+    let mut solver =
+        DefaultSolver::new(&p, &[-1.0, 0.0], &a, &[1.0, 2.0, 0.0], &cones, settings).unwrap();
+    let first = allocations(|| solver.solve()).0;
+    (first, allocations(|| solver.solve()).0)
+}
+
+fn advance(state: &State, qdd: &[f64]) -> State {
+    let dt = 0.05;
+    let q: Vec<f64> = (0..6)
+        .map(|i| state.q()[i] + dt * state.qd()[i] + 0.5 * dt * dt * qdd[i])
+        .collect();
+    let qd: Vec<f64> = (0..6).map(|i| state.qd()[i] + dt * qdd[i]).collect();
+    State::new(&q, &qd).unwrap()
+}
+
+/// In every mode, each step allocates exactly Clarabel's per-solve count
+/// times its QP solves; fallback steps without a solve and the washout
+/// filter allocate nothing.
+#[test]
+fn step_allocates_only_inside_clarabel() {
+    let (first, per_solve) = clarabel_allocations_per_solve();
+    println!("Clarabel allocations: first solve {first}, later solves {per_solve}");
+    assert!(
+        per_solve <= 1,
+        "Clarabel now allocates {per_solve} times per solve"
+    );
+    let window: Vec<[f64; 6]> = (0..40)
+        .map(|k| [1.0, 2.0 * (0.1 * k as f64).sin(), G, 0.0, 0.0, 0.2])
+        .collect();
+    for mode in [Mode::Rti, Mode::Lti, Mode::Mrp, Mode::Sqp] {
+        let settings = Settings::builder().mode(mode).build().unwrap();
+        let mut mpc = Mpc::new(Hexapod::crp(), settings).unwrap();
+        let mut state = State::neutral(6).unwrap();
+        for k in 0..8 {
+            let (count, cmd) = allocations(|| mpc.step(&state, &window[k..]));
+            assert!(!cmd.status().is_fallback(), "{mode:?}");
+            // The first solve of a solver also grows its root timer map.
+            let solves = cmd.qp_solves() as usize;
+            let expected = if k == 0 {
+                first + per_solve * (solves - 1)
+            } else {
+                per_solve * solves
+            };
+            assert_eq!(count, expected, "{mode:?} step {k}");
+            state = advance(&state, cmd.qdd());
+        }
+        let mut bad = window.clone();
+        bad[3][0] = f64::NAN;
+        let (count, cmd) = allocations(|| mpc.step(&state, &bad));
+        assert!(matches!(cmd.status(), Status::Fallback { .. }));
+        assert_eq!(count, 0, "{mode:?} fallback");
+    }
+    let chain = Hexapod::crp();
+    let mut washout = Washout::new(&chain, WashoutSettings::default()).unwrap();
+    let state = State::neutral(6).unwrap();
+    washout.step(&state, &[REST]);
+    assert_eq!(allocations(|| washout.step(&state, &window)).0, 0);
+}

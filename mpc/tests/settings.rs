@@ -1,0 +1,239 @@
+//! Settings defaults and validation, and the set-up errors of `Mpc::new`
+//! and `Washout::new`, each carrying its data.
+
+mod common;
+
+use common::Hexapod;
+use mpc::{Chain, Error, Limits, Mode, Mpc, Settings, Washout, WashoutSettings, Weights};
+use std::time::Duration;
+
+/// The documented defaults.
+#[test]
+fn defaults() {
+    let s = Settings::default();
+    assert_eq!((s.horizon(), s.dt(), s.mode()), (40, 0.05, Mode::Rti));
+    assert_eq!(s.tilt_rate_limit(), Some(3f64.to_radians()));
+    assert_eq!(
+        (s.sqp_max_iterations(), s.solver_max_iterations()),
+        (20, 100)
+    );
+    assert_eq!(
+        (s.solver_tolerance(), s.iterative_refinement(), s.deadline()),
+        (1e-7, false, None)
+    );
+    assert_eq!(s.weights(), &Weights::default());
+    assert_eq!(Settings::builder().build().unwrap(), s);
+}
+
+fn field_of(r: Result<Settings, Error>) -> &'static str {
+    match r {
+        Err(Error::InvalidSetting { field, .. }) => field,
+        other => panic!("expected InvalidSetting, got {other:?}"),
+    }
+}
+
+/// Out-of-range values are rejected and named.
+#[test]
+fn builder_rejects_bad_values() {
+    let b = Settings::builder;
+    assert_eq!(field_of(b().horizon(0).build()), "horizon");
+    assert_eq!(field_of(b().dt(0.0).build()), "dt");
+    assert_eq!(field_of(b().dt(f64::NAN).build()), "dt");
+    assert_eq!(
+        field_of(b().tilt_rate_limit(Some(-1.0)).build()),
+        "tilt_rate_limit"
+    );
+    assert_eq!(
+        field_of(b().tilt_rate_penalty(0.0).build()),
+        "tilt_rate_penalty"
+    );
+    assert_eq!(
+        field_of(b().sqp_max_iterations(0).build()),
+        "sqp_max_iterations"
+    );
+    assert_eq!(
+        field_of(b().solver_tolerance(0.1).build()),
+        "solver_tolerance"
+    );
+    assert_eq!(
+        field_of(b().deadline(Some(Duration::ZERO)).build()),
+        "deadline"
+    );
+    let weights = Weights {
+        position: -1.0,
+        ..Weights::default()
+    };
+    assert_eq!(field_of(b().weights(weights).build()), "weights.position");
+    let weights = Weights {
+        input: 0.0,
+        ..Weights::default()
+    };
+    assert_eq!(field_of(b().weights(weights).build()), "weights.input");
+    let weights = Weights {
+        body_rate: [1.0, f64::INFINITY, 1.0],
+        ..Weights::default()
+    };
+    assert_eq!(
+        field_of(b().weights(weights).build()),
+        "weights.body_rate[1]"
+    );
+    assert!(b().tilt_rate_limit(None).build().is_ok());
+}
+
+/// A hexapod with edited limits or Jacobian pattern.
+struct Edited {
+    inner: Hexapod,
+    limits: Limits,
+    rows: Vec<usize>,
+}
+
+impl Chain for Edited {
+    fn dof(&self) -> usize {
+        6
+    }
+    fn dof_names(&self) -> &[&str] {
+        self.inner.dof_names()
+    }
+    fn limits(&self) -> &Limits {
+        &self.limits
+    }
+    fn jacobian_rows(&self) -> &[usize] {
+        &self.rows
+    }
+    fn jacobian_cols(&self) -> &[usize] {
+        self.inner.jacobian_cols()
+    }
+    fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64; 6]) {
+        self.inner.eval(q, qd, qdd, y)
+    }
+    fn eval_with_jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64; 6],
+        jac: &mut [f64],
+    ) {
+        self.inner.eval_with_jacobian(q, qd, qdd, y, jac)
+    }
+}
+
+fn edited(f: impl FnOnce(&mut Limits, &mut Vec<usize>)) -> Edited {
+    let inner = Hexapod::crp();
+    let (mut limits, mut rows) = (inner.limits().clone(), inner.jacobian_rows().to_vec());
+    f(&mut limits, &mut rows);
+    Edited {
+        inner,
+        limits,
+        rows,
+    }
+}
+
+/// `Mpc::new` rejects bad limits, patterns, a missing MRP chain and a step
+/// so long that the braking margin eats the workspace.
+#[test]
+fn mpc_set_up_errors() {
+    let s = Settings::default();
+    let err = Mpc::new(edited(|l, _| l.qdd_min[4] = 0.0), s.clone())
+        .err()
+        .unwrap();
+    assert!(
+        matches!(err, Error::InvalidLimit { dof: 4, ref name, field: "qdd_min", .. } if name == "theta")
+    );
+    let err = Mpc::new(edited(|l, _| l.q_max.pop().map(drop).unwrap()), s.clone())
+        .err()
+        .unwrap();
+    assert_eq!(
+        err,
+        Error::DimensionMismatch {
+            what: "q_max",
+            expected: 6,
+            got: 5
+        }
+    );
+    let err = Mpc::new(edited(|_, r| r[17] = 6), s.clone()).err().unwrap();
+    assert_eq!(
+        err,
+        Error::InvalidJacobianPattern {
+            index: 17,
+            row: 6,
+            col: 17,
+            cols: 18
+        }
+    );
+    // Entry 18 (row 1, col 0) moved onto entry 0 (row 0, col 0).
+    let err = Mpc::new(edited(|_, r| r[18] = 0), s.clone()).err().unwrap();
+    assert!(matches!(
+        err,
+        Error::InvalidJacobianPattern {
+            index: 18,
+            row: 0,
+            col: 0,
+            ..
+        }
+    ));
+    let mrp = Settings::builder().mode(Mode::Mrp).build().unwrap();
+    assert_eq!(
+        Mpc::new(Hexapod::at([0.0; 3]), mrp.clone()).err(),
+        Some(Error::MrpUnavailable)
+    );
+    assert!(Mpc::new(Hexapod::crp(), mrp).is_ok());
+    // 5 m/s² · (1 s)² / 4 = 1.25 m > 0.28 m.
+    let long = Settings::builder().dt(1.0).build().unwrap();
+    assert!(matches!(
+        Mpc::new(Hexapod::crp(), long).err(),
+        Some(Error::InvalidSetting { field: "dt", .. })
+    ));
+}
+
+/// The washout needs the hexapod DoF names and positive parameters.
+#[test]
+fn washout_set_up_errors() {
+    struct Renamed(Hexapod);
+    impl Chain for Renamed {
+        fn dof(&self) -> usize {
+            6
+        }
+        fn dof_names(&self) -> &[&str] {
+            &["x_h", "y_h", "z_h", "roll", "theta", "psi"]
+        }
+        fn limits(&self) -> &Limits {
+            self.0.limits()
+        }
+        fn jacobian_rows(&self) -> &[usize] {
+            self.0.jacobian_rows()
+        }
+        fn jacobian_cols(&self) -> &[usize] {
+            self.0.jacobian_cols()
+        }
+        fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64; 6]) {
+            self.0.eval(q, qd, qdd, y)
+        }
+        fn eval_with_jacobian(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            y: &mut [f64; 6],
+            jac: &mut [f64],
+        ) {
+            self.0.eval_with_jacobian(q, qd, qdd, y, jac)
+        }
+    }
+    let err = Washout::new(&Renamed(Hexapod::crp()), WashoutSettings::default())
+        .err()
+        .unwrap();
+    assert_eq!(err, Error::MissingDof { name: "phi" });
+    let bad = WashoutSettings {
+        hp_break: 0.0,
+        ..WashoutSettings::default()
+    };
+    let err = Washout::new(&Hexapod::crp(), bad).err().unwrap();
+    assert!(matches!(
+        err,
+        Error::InvalidSetting {
+            field: "hp_break",
+            ..
+        }
+    ));
+}
