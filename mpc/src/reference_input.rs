@@ -10,12 +10,13 @@
 //! first time. Blank lines are skipped, `\r\n` line ends accepted; error
 //! lines count every line, as an editor does.
 
+use std::collections::VecDeque;
 use std::fmt::Display;
 use std::fs::File;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::Path;
 
-use csv::{ErrorKind, ReaderBuilder, StringRecord, Terminator};
+use csv::{ErrorKind, Position, ReaderBuilder, StringRecord, Terminator};
 use thiserror::Error;
 
 use crate::reference::{check_dt, sample_count, Reference, ReferenceError, GRAVITY};
@@ -317,7 +318,11 @@ pub fn read_reference(
                 if t <= r.time {
                     return Err(time_error(file, line, t, r.time, last_line));
                 }
-                if sample_count(t - r.t0, dt) > MAX_SAMPLES {
+                // A span of 1e7·dt or more is too long; checking that first
+                // keeps huge (or, for t0 = -1e308 and t = 1e308, infinite)
+                // spans out of `sample_count`, whose `+ 1` would overflow.
+                let span = t - r.t0;
+                if !(span / dt < MAX_SAMPLES as f64) || sample_count(span, dt) > MAX_SAMPLES {
                     return Err(ReferenceInputError::TooLong {
                         file,
                         line,
@@ -400,13 +405,16 @@ pub fn write_reference_csv(reference: &Reference, writer: impl Write) -> io::Res
     out.flush()
 }
 
-/// A reader that remembers how many bytes it has passed on and the last
-/// one, so that a record's line can be told apart from the blank lines the
-/// CSV parser skips before it (its own record positions count those).
+/// A reader that remembers where the runs of consecutive newlines it has
+/// passed on start and how long they are, so that a record's first line
+/// can be told apart from the blank lines the CSV parser skips before it
+/// (its own record positions count those). Runs the parser has passed are
+/// dropped, so this holds about one read-ahead buffer's worth.
 struct Tail<R> {
     inner: R,
     bytes: u64,
-    last: Option<u8>,
+    /// `(offset, length)` of each run of `\n` bytes, in input order.
+    newline_runs: VecDeque<(u64, u64)>,
 }
 
 impl<R> Tail<R> {
@@ -414,7 +422,7 @@ impl<R> Tail<R> {
         Self {
             inner,
             bytes: 0,
-            last: None,
+            newline_runs: VecDeque::new(),
         }
     }
 }
@@ -422,10 +430,17 @@ impl<R> Tail<R> {
 impl<R: Read> Read for Tail<R> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         let n = self.inner.read(buf)?;
-        if n > 0 {
-            self.bytes += n as u64;
-            self.last = Some(buf[n - 1]);
+        for (i, &b) in buf[..n].iter().enumerate() {
+            if b != b'\n' {
+                continue;
+            }
+            let at = self.bytes + i as u64;
+            match self.newline_runs.back_mut() {
+                Some((start, len)) if *start + *len == at => *len += 1,
+                _ => self.newline_runs.push_back((at, 1)),
+            }
         }
+        self.bytes += n as u64;
         Ok(n)
     }
 }
@@ -450,13 +465,13 @@ fn read_record<R: Read>(
     file: &str,
 ) -> Result<Option<u64>, ReferenceInputError> {
     loop {
-        match csv.read_record(record) {
+        let before = csv.position().clone();
+        let result = csv.read_record(record);
+        let line = first_line(csv, &before);
+        match result {
             Ok(false) => return Ok(None),
             Ok(true) if record.len() == 1 && record[0].trim().is_empty() => continue,
-            Ok(true) => {
-                let inner: usize = record.iter().map(|f| f.matches('\n').count()).sum();
-                return Ok(Some(last_line(csv) - inner as u64));
-            }
+            Ok(true) => return Ok(Some(line)),
             Err(err) => {
                 let file = file.to_owned();
                 let message = err.to_string();
@@ -464,7 +479,7 @@ fn read_record<R: Read>(
                     ErrorKind::Io(source) => ReferenceInputError::Io { file, source },
                     _ => ReferenceInputError::Malformed {
                         file,
-                        line: last_line(csv),
+                        line,
                         message,
                     },
                 });
@@ -473,15 +488,24 @@ fn read_record<R: Read>(
     }
 }
 
-/// Line of the last byte of the record just read: the parser's line count
-/// (one plus the newlines it has consumed) less its terminator, unless the
-/// record ends the input without one. The parser's own record positions
-/// would count the blank lines it skips before a record.
-fn last_line<R: Read>(csv: &csv::Reader<Tail<R>>) -> u64 {
-    let end = csv.position();
-    let tail = csv.get_ref();
-    let terminated = end.byte() < tail.bytes || tail.last == Some(b'\n');
-    end.line() - u64::from(terminated)
+/// First line of the record just read from position `before`: the
+/// parser's line there (one plus the newlines before it) plus the blank
+/// lines it skipped, which are the newline run starting right at `before`.
+/// Counting from the start, rather than back from the end, needs no guess
+/// whether a final newline ended the record or sat inside a quoted field
+/// that the input cut off.
+fn first_line<R: Read>(csv: &mut csv::Reader<Tail<R>>, before: &Position) -> u64 {
+    let end = csv.position().byte();
+    let runs = &mut csv.get_mut().newline_runs;
+    let skipped = runs
+        .iter()
+        .find(|&&(start, len)| start + len > before.byte())
+        .filter(|&&(start, _)| start <= before.byte())
+        .map_or(0, |&(start, len)| start + len - before.byte());
+    while runs.front().is_some_and(|&(start, len)| start + len <= end) {
+        runs.pop_front();
+    }
+    before.line() + skipped
 }
 
 /// For each header field, the index into [`COLUMNS`] it names.
