@@ -4,6 +4,7 @@
 
 mod chain;
 mod command;
+mod condensed;
 mod csc;
 mod cueing;
 mod error;

@@ -1,0 +1,66 @@
+//! Time of one `Mpc::step` (RTI, dt = 0.05 s) for N ∈ {20, 40, 80}, in
+//! closed loop on a lateral sine with a longitudinal offset, for the
+//! hand-written test hexapod (dense finite-difference Jacobian, 37 output
+//! evaluations per stage) and for the generated hexapod (analytic sparse
+//! Jacobian). Run: `cargo bench -p cuegen-mpc --bench step`.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use kinematics_gen::{Preset, Variant};
+use mpc::{integrate, Chain, GeneratedChain, Mpc, Settings, State};
+
+const DT: f64 = 0.05;
+
+fn window() -> Vec<[f64; 6]> {
+    common::reference(2000, DT, |t| {
+        [
+            0.5,
+            2.0 * (0.5 * t).sin(),
+            common::G,
+            0.0,
+            0.0,
+            0.1 * (0.3 * t).sin(),
+        ]
+    })
+}
+
+fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
+    let refs = window();
+    let mut group = c.benchmark_group(format!("step/{name}"));
+    for horizon in [20, 40, 80] {
+        let settings = Settings::builder().horizon(horizon).dt(DT).build().unwrap();
+        let mut mpc = Mpc::new(chain(), settings).unwrap();
+        let n = mpc.chain().dof();
+        let mut state = State::neutral(n).unwrap();
+        let mut k = 0;
+        group.bench_function(BenchmarkId::from_parameter(horizon), |b| {
+            b.iter(|| {
+                let cmd = mpc.step(&state, &refs[k % 1000..]);
+                let mut q = [0.0; mpc::MAX_DOF];
+                let mut qd = [0.0; mpc::MAX_DOF];
+                for i in 0..n {
+                    (q[i], qd[i]) = integrate(state.q()[i], state.qd()[i], cmd.qdd()[i], DT);
+                }
+                state = State::new(&q[..n], &qd[..n]).unwrap();
+                k += 1;
+            })
+        });
+    }
+    group.finish();
+}
+
+fn steps(c: &mut Criterion) {
+    bench_chain(c, "test_hexapod", common::Hexapod::crp);
+    bench_chain(c, "generated_hexapod", || {
+        GeneratedChain::new(Preset::Hexapod, Variant::Exact)
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = steps
+}
+criterion_main!(benches);
