@@ -127,6 +127,28 @@ impl TapeChain {
         true
     }
 
+    /// Evaluates `tape` (one of the Jacobian tapes) at the state, writing
+    /// NaN on a wrong-sized slice.
+    fn eval_jacobian_tape(
+        &mut self,
+        which: JacobianTape,
+        (q, qd, qdd): (&[f64], &[f64], &[f64]),
+        y: &mut [f64; 6],
+        jac: &mut [f64],
+    ) -> bool {
+        let loaded = self.load(q, qd, qdd);
+        let tape = match which {
+            JacobianTape::Crp => &mut self.y_jac,
+            JacobianTape::Mrp => &mut self.mrp_y_jac,
+        };
+        let ok = loaded && Self::eval_tape(tape, &self.input, &mut self.out, y, jac);
+        if !ok {
+            y.fill(f64::NAN);
+            jac.fill(f64::NAN);
+        }
+        ok
+    }
+
     /// `y = [f_crp, omega]` and the Jacobian nonzeros (in the order of
     /// [`TapeChain::pattern`]). Returns `false` (and writes NaN) if a slice
     /// has the wrong length. Allocates nothing.
@@ -138,13 +160,7 @@ impl TapeChain {
         y: &mut [f64; 6],
         jac: &mut [f64],
     ) -> bool {
-        let ok = self.load(q, qd, qdd)
-            && Self::eval_tape(&mut self.y_jac, &self.input, &mut self.out, y, jac);
-        if !ok {
-            y.fill(f64::NAN);
-            jac.fill(f64::NAN);
-        }
-        ok
+        self.eval_jacobian_tape(JacobianTape::Crp, (q, qd, qdd), y, jac)
     }
 
     /// `[f_mrp, omega]` and its Jacobian nonzeros (in the order of
@@ -157,12 +173,13 @@ impl TapeChain {
         y: &mut [f64; 6],
         jac: &mut [f64],
     ) -> bool {
-        let ok = self.load(q, qd, qdd)
-            && Self::eval_tape(&mut self.mrp_y_jac, &self.input, &mut self.out, y, jac);
-        if !ok {
-            y.fill(f64::NAN);
-            jac.fill(f64::NAN);
-        }
-        ok
+        self.eval_jacobian_tape(JacobianTape::Mrp, (q, qd, qdd), y, jac)
     }
+}
+
+/// Which Jacobian tape to evaluate.
+#[derive(Clone, Copy)]
+enum JacobianTape {
+    Crp,
+    Mrp,
 }
