@@ -4,7 +4,6 @@
 
 mod chain;
 mod command;
-mod condensed;
 mod csc;
 mod cueing;
 mod error;

@@ -4,7 +4,6 @@ use std::time::Instant;
 
 use crate::chain::Chain;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
-use crate::condensed::Condensed;
 use crate::cueing::MotionCueing;
 use crate::error::Error;
 use crate::objective::Objective;
@@ -82,7 +81,7 @@ pub struct Mpc<C: Chain> {
     settings: Settings,
     envelope: Envelope,
     objective: Objective,
-    problem: Qp,
+    problem: Problem,
     /// Fixed linearisation of [`Mode::Lti`].
     lti: Option<Lti>,
     /// The last accepted plan, shifted once per step since.
@@ -151,27 +150,15 @@ impl<C: Chain> Mpc<C> {
         let mut y0 = [0.0; 6];
         let mut jac = vec![0.0; model.jacobian_rows().len()];
         model.eval_with_jacobian(&zeros[..n], &zeros[..n], &zeros[..n], &mut y0, &mut jac);
-        let problem = if std::env::var("CUEGEN_CONDENSED").is_ok() {
-            Qp::Condensed(Box::new(Condensed::new(
-                &settings,
-                &envelope,
-                &objective,
-                model.jacobian_rows(),
-                model.jacobian_cols(),
-                &y0,
-                &jac,
-            )?))
-        } else {
-            Qp::Sparse(Problem::new(
-                &settings,
-                &envelope,
-                &objective,
-                model.jacobian_rows(),
-                model.jacobian_cols(),
-                &y0,
-                &jac,
-            )?)
-        };
+        let problem = Problem::new(
+            &settings,
+            &envelope,
+            &objective,
+            model.jacobian_rows(),
+            model.jacobian_cols(),
+            &y0,
+            &jac,
+        )?;
         let horizon = settings.horizon();
         let lti = (settings.mode() == Mode::Lti).then(|| Lti {
             y0,
@@ -548,43 +535,4 @@ fn validate_pattern(chain: &dyn Chain) -> Result<(), Error> {
         }
     }
     Ok(())
-}
-
-/// Evaluation switch between the sparse and the condensed QP.
-enum Qp {
-    Sparse(Problem),
-    Condensed(Box<Condensed>),
-}
-
-macro_rules! delegate {
-    ($self:ident, $p:ident => $e:expr) => {
-        match $self {
-            Qp::Sparse($p) => $e,
-            Qp::Condensed($p) => $e,
-        }
-    };
-}
-
-impl Qp {
-    fn set_initial_state(&mut self, x0: &State) {
-        delegate!(self, p => p.set_initial_state(x0))
-    }
-    fn set_stage(&mut self, k: usize, y: &[f64; 6], jac: &[f64], traj: &Trajectory, x0: &State) {
-        delegate!(self, p => p.set_stage(k, y, jac, traj, x0))
-    }
-    fn set_reference(&mut self, k: usize, r: &[f64; 6]) {
-        delegate!(self, p => p.set_reference(k, r))
-    }
-    fn set_previous_input(&mut self, u: &[f64]) {
-        delegate!(self, p => p.set_previous_input(u))
-    }
-    fn arm_deadline(&self, at: Instant) {
-        delegate!(self, p => p.arm_deadline(at))
-    }
-    fn solve(&mut self, update_a: bool) -> (QpOutcome, u32) {
-        delegate!(self, p => p.solve(update_a))
-    }
-    fn read_inputs(&self, traj: &mut Trajectory) {
-        delegate!(self, p => p.read_inputs(traj))
-    }
 }
