@@ -1,5 +1,78 @@
 //! Model-predictive motion cueing on generated kinematic chains, solved with
 //! Clarabel.
+//!
+//! [`Mpc`] plans the accelerations of every DoF of a [`Chain`] so that the
+//! specific force and body rates at the driver's head (the CRP) follow a
+//! reference, within the workspace limits; [`Washout`] is the classical
+//! baseline. Both implement [`MotionCueing`]; [`simulate`] runs either in
+//! closed loop and [`Metrics`] summarises the run.
+//!
+//! # Formulation
+//!
+//! Per DoF a double integrator `x = [q, qd]`, `u = qdd`, discretised
+//! exactly (zero-order hold). The QP is sparse, with per stage the inputs,
+//! the linearised outputs `y = [f_crp, ω]`, two tilt-rate slacks and the
+//! next state as variables; dynamics and the output linearisation
+//! `y_k = ȳ_k + J_k (w_k − w̄_k)` are equalities, box limits two
+//! nonnegative rows each, and the terminal stoppability condition
+//! `qd_N² ≤ 2a (q_max − q_N)` (and the mirror) two 3-dimensional
+//! second-order cones per DoF: exact continuous braking, convex, cheaper
+//! than a polyhedral approximation and far less restrictive than
+//! `qd_N = 0`. The cost is in [`Weights`]. Tilt coordination comes from the
+//! cost: a sustained specific force can only be rendered by roll and pitch,
+//! and the false rotation `|ω − ω_ref|` about x and y is held below
+//! [`Settings::tilt_rate_limit`] by an exact (L1) penalty.
+//!
+//! The QP is built once (fixed sparsity pattern, explicit zeros kept) and
+//! updated in place each step (`update_A`, `update_b`, `update_q`; `P` is
+//! constant). A condensed variant (states eliminated, dense
+//! `P = P_const + 2 MᵀWM` formed with faer) was measured in commit 4e1b009
+//! and dropped: 15 / 71 / 539 ms per step for N = 20 / 40 / 80 against
+//! 4.0 / 7.4 / 17 ms for the sparse QP (test hexapod, dt = 0.05 s, on a
+//! shared, loaded 2-core Xeon), and 134 M vs 38 M instructions per step at
+//! N = 20, 748 M vs 80 M at N = 40.
+//!
+//! # Safety
+//!
+//! A command is applied only if it is within the acceleration limits and
+//! leaves the next state inside the position and velocity limits (also
+//! between samples) and stoppable by the discrete braking law; otherwise
+//! the shifted previous plan is used if it passes the same check, else full
+//! braking, which from a stoppable state always passes. The QP bounds keep
+//! margins of `a·dt²/4` so that solved plans pass the exact check. Every
+//! fallback is reported in the [`Status`] and counted in [`Stats`].
+//!
+//! # Clarabel settings
+//!
+//! Presolve off (it would remove rows and block the updates), zeros kept,
+//! QDLDL (faer's LDL took 12 % more instructions on these KKT systems),
+//! equilibration on, iterative refinement off by default
+//! ([`SettingsBuilder::iterative_refinement`]), tolerance 1e-7, at most 100
+//! iterations; typically 8 to 12 per QP. A deadline is enforced through
+//! Clarabel's termination callback.
+//!
+//! # Allocation
+//!
+//! `step` allocates nothing of its own; Clarabel 0.11.1's `solve` makes one
+//! allocation (its timer map, rebuilt on every solve; no setting avoids it),
+//! so a step allocates once per QP. `tests/no_alloc.rs` proves both.
+//!
+//! # Horizon and step
+//!
+//! Tracking depends mostly on the preview `N·dt` (20 s runs of the test
+//! hexapod; RMSE of f_x for a 1 m/s² step and of f_y for a 2 m/s², 0.5 rad/s
+//! sine; washout 0.22 and 1.17):
+//!
+//! | dt (s) | N | preview | step f_x | sine f_y |
+//! |---|---|---|---|---|
+//! | 0.05 | 20 | 1 s | 0.089 | 0.82 |
+//! | 0.05 | 40 | 2 s | 0.076 | 0.70 |
+//! | 0.05 | 60 | 3 s | 0.075 | 0.61 |
+//! | 0.1 | 20 | 2 s | 0.086 | 0.70 |
+//! | 0.02 | 100 | 2 s | 0.069 | 0.70 |
+//!
+//! The step time grows about linearly with N, so the default is dt = 0.05 s
+//! with N = 40: a 2 s preview at 20 Hz.
 #![warn(missing_docs)]
 
 mod chain;
