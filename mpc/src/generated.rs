@@ -28,7 +28,7 @@ pub struct GeneratedOutputs {
 ///
 /// # Example
 /// ```
-/// use kinematics_gen::{Outputs, Preset, Variant};
+/// use kinematics_gen::{Preset, Variant};
 /// use mpc::{Chain, GeneratedChain};
 /// let chain = GeneratedChain::new(Preset::SapphireSpace, Variant::Exact);
 /// let mut y = [0.0; 6];
@@ -41,17 +41,10 @@ pub struct GeneratedChain {
     variant: Variant,
     names: &'static [&'static str],
     limits: Limits,
-    crp: GeneratedOutputs,
-    mrp: Box<MrpChain>,
-    all: EvalAll,
-}
-
-/// The MRP outputs `[f_mrp, omega]` of a [`GeneratedChain`].
-#[derive(Clone, Debug)]
-pub struct MrpChain {
-    names: &'static [&'static str],
-    limits: Limits,
     outputs: GeneratedOutputs,
+    /// The same chain with outputs at the MRP (`None` on that chain itself).
+    mrp: Option<Box<GeneratedChain>>,
+    all: EvalAll,
 }
 
 /// Converts slices to the arrays the generated functions take, or writes NaN
@@ -140,18 +133,19 @@ impl GeneratedChain {
             (Preset::SapphireSpace, Variant::Paper) => adapt!(sapphire_space::paper),
             (Preset::SapphireSpace, Variant::SmallAngle) => adapt!(sapphire_space::small_angle),
         };
-        Self {
+        let at_mrp = Self {
             preset,
             variant,
             names,
             limits: limits.clone(),
-            crp,
-            mrp: Box::new(MrpChain {
-                names,
-                limits,
-                outputs: mrp,
-            }),
+            outputs: mrp,
+            mrp: None,
             all,
+        };
+        Self {
+            outputs: crp,
+            mrp: Some(Box::new(at_mrp.clone())),
+            ..at_mrp
         }
     }
 
@@ -183,40 +177,6 @@ impl Chain for GeneratedChain {
         &self.limits
     }
     fn jacobian_rows(&self) -> &[usize] {
-        self.crp.rows
-    }
-    fn jacobian_cols(&self) -> &[usize] {
-        self.crp.cols
-    }
-    fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64; 6]) {
-        (self.crp.eval_y)(q, qd, qdd, y)
-    }
-    fn eval_with_jacobian(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        y: &mut [f64; 6],
-        jac: &mut [f64],
-    ) {
-        (self.crp.eval_jac)(q, qd, qdd, y, jac)
-    }
-    fn mrp(&self) -> Option<&dyn Chain> {
-        Some(&*self.mrp)
-    }
-}
-
-impl Chain for MrpChain {
-    fn dof(&self) -> usize {
-        self.names.len()
-    }
-    fn dof_names(&self) -> &[&str] {
-        self.names
-    }
-    fn limits(&self) -> &Limits {
-        &self.limits
-    }
-    fn jacobian_rows(&self) -> &[usize] {
         self.outputs.rows
     }
     fn jacobian_cols(&self) -> &[usize] {
@@ -234,5 +194,8 @@ impl Chain for MrpChain {
         jac: &mut [f64],
     ) {
         (self.outputs.eval_jac)(q, qd, qdd, y, jac)
+    }
+    fn mrp(&self) -> Option<&dyn Chain> {
+        self.mrp.as_deref().map(|c| c as &dyn Chain)
     }
 }

@@ -102,7 +102,7 @@ pub use chain::{Chain, Limits};
 pub use command::{Command, FallbackAction, FallbackReason, QpFailure, Status};
 pub use cueing::MotionCueing;
 pub use error::Error;
-pub use generated::{presets, GeneratedChain, MrpChain};
+pub use generated::{presets, GeneratedChain};
 pub use integrator::{position_range, step as integrate};
 pub use metrics::Metrics;
 pub use mpc::{Mpc, Stats};
