@@ -9,7 +9,7 @@ mod common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use kinematics_gen::{Preset, Variant};
-use mpc::{integrate, Chain, GeneratedChain, Mpc, Settings, State};
+use mpc::{Chain, GeneratedChain, Mpc, Settings, State};
 
 const DT: f64 = 0.05;
 
@@ -38,12 +38,7 @@ fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
         group.bench_function(BenchmarkId::from_parameter(horizon), |b| {
             b.iter(|| {
                 let cmd = mpc.step(&state, &refs[k % 1000..]);
-                let mut q = [0.0; mpc::MAX_DOF];
-                let mut qd = [0.0; mpc::MAX_DOF];
-                for i in 0..n {
-                    (q[i], qd[i]) = integrate(state.q()[i], state.qd()[i], cmd.qdd()[i], DT);
-                }
-                state = State::new(&q[..n], &qd[..n]).unwrap();
+                state = common::advance(&state, cmd.qdd(), DT);
                 k += 1;
             })
         });

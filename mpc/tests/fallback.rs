@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Hexapod, REST};
+use common::{advance, Hexapod, REST};
 use mpc::{FallbackAction, FallbackReason, Mpc, QpFailure, Settings, State, Status};
 use std::time::Duration;
 
@@ -20,15 +20,6 @@ fn forward(a: f64) -> [f64; 6] {
     r
 }
 
-/// Integrates the plant exactly for one step.
-fn advance(state: &State, qdd: &[f64]) -> State {
-    let q: Vec<f64> = (0..6)
-        .map(|i| state.q()[i] + DT * state.qd()[i] + 0.5 * DT * DT * qdd[i])
-        .collect();
-    let qd: Vec<f64> = (0..6).map(|i| state.qd()[i] + DT * qdd[i]).collect();
-    State::new(&q, &qd).unwrap()
-}
-
 /// A NaN in row 7 is reported with its index; the shifted previous plan
 /// is applied exactly; without a plan the MPC brakes.
 #[test]
@@ -39,7 +30,7 @@ fn non_finite_reference_uses_previous_plan_then_brakes() {
     for _ in 0..5 {
         let cmd = m.step(&state, &window);
         assert_eq!(cmd.status(), Status::Solved);
-        state = advance(&state, cmd.qdd());
+        state = advance(&state, cmd.qdd(), DT);
     }
     let planned: Vec<f64> = m.plan().qdd(1).to_vec();
     let mut bad = window.clone();

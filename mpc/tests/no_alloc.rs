@@ -14,7 +14,7 @@ mod common;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};
-use common::{Hexapod, G, REST};
+use common::{advance, Hexapod, G, REST};
 use mpc::{Mode, MotionCueing, Mpc, Settings, State, Status, Washout, WashoutSettings};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -92,15 +92,6 @@ fn clarabel_allocations_per_solve() -> (usize, usize) {
     (first, allocations(|| solver.solve()).0)
 }
 
-fn advance(state: &State, qdd: &[f64]) -> State {
-    let dt = 0.05;
-    let q: Vec<f64> = (0..6)
-        .map(|i| state.q()[i] + dt * state.qd()[i] + 0.5 * dt * dt * qdd[i])
-        .collect();
-    let qd: Vec<f64> = (0..6).map(|i| state.qd()[i] + dt * qdd[i]).collect();
-    State::new(&q, &qd).unwrap()
-}
-
 /// In every mode, each step allocates exactly Clarabel's per-solve count
 /// times its QP solves; fallback steps without a solve and the washout
 /// filter allocate nothing.
@@ -130,7 +121,7 @@ fn step_allocates_only_inside_clarabel() {
                 per_solve * solves
             };
             assert_eq!(count, expected, "{mode:?} step {k}");
-            state = advance(&state, cmd.qdd());
+            state = advance(&state, cmd.qdd(), 0.05);
         }
         let mut bad = window.clone();
         bad[3][0] = f64::NAN;

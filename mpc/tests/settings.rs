@@ -80,9 +80,10 @@ fn builder_rejects_bad_values() {
     assert!(b().tilt_rate_limit(None).build().is_ok());
 }
 
-/// A hexapod with edited limits or Jacobian pattern.
+/// A hexapod with edited DoF names, limits or Jacobian pattern.
 struct Edited {
     inner: Hexapod,
+    names: [&'static str; 6],
     limits: Limits,
     rows: Vec<usize>,
 }
@@ -92,7 +93,7 @@ impl Chain for Edited {
         6
     }
     fn dof_names(&self) -> &[&str] {
-        self.inner.dof_names()
+        &self.names
     }
     fn limits(&self) -> &Limits {
         &self.limits
@@ -118,15 +119,16 @@ impl Chain for Edited {
     }
 }
 
-fn edited(f: impl FnOnce(&mut Limits, &mut Vec<usize>)) -> Edited {
+fn edited(f: impl FnOnce(&mut Edited)) -> Edited {
     let inner = Hexapod::crp();
-    let (mut limits, mut rows) = (inner.limits().clone(), inner.jacobian_rows().to_vec());
-    f(&mut limits, &mut rows);
-    Edited {
+    let mut e = Edited {
+        names: ["x_h", "y_h", "z_h", "phi", "theta", "psi"],
+        limits: inner.limits().clone(),
+        rows: inner.jacobian_rows().to_vec(),
         inner,
-        limits,
-        rows,
-    }
+    };
+    f(&mut e);
+    e
 }
 
 /// `Mpc::new` rejects bad limits, patterns, a missing MRP chain and a step
@@ -134,13 +136,13 @@ fn edited(f: impl FnOnce(&mut Limits, &mut Vec<usize>)) -> Edited {
 #[test]
 fn mpc_set_up_errors() {
     let s = Settings::default();
-    let err = Mpc::new(edited(|l, _| l.qdd_min[4] = 0.0), s.clone())
+    let err = Mpc::new(edited(|e| e.limits.qdd_min[4] = 0.0), s.clone())
         .err()
         .unwrap();
     assert!(
         matches!(err, Error::InvalidLimit { dof: 4, ref name, field: "qdd_min", .. } if name == "theta")
     );
-    let err = Mpc::new(edited(|l, _| l.q_max.pop().map(drop).unwrap()), s.clone())
+    let err = Mpc::new(edited(|e| e.limits.q_max.truncate(5)), s.clone())
         .err()
         .unwrap();
     assert_eq!(
@@ -151,7 +153,9 @@ fn mpc_set_up_errors() {
             got: 5
         }
     );
-    let err = Mpc::new(edited(|_, r| r[17] = 6), s.clone()).err().unwrap();
+    let err = Mpc::new(edited(|e| e.rows[17] = 6), s.clone())
+        .err()
+        .unwrap();
     assert_eq!(
         err,
         Error::InvalidJacobianPattern {
@@ -162,7 +166,9 @@ fn mpc_set_up_errors() {
         }
     );
     // Entry 18 (row 1, col 0) moved onto entry 0 (row 0, col 0).
-    let err = Mpc::new(edited(|_, r| r[18] = 0), s.clone()).err().unwrap();
+    let err = Mpc::new(edited(|e| e.rows[18] = 0), s.clone())
+        .err()
+        .unwrap();
     assert!(matches!(
         err,
         Error::InvalidJacobianPattern {
@@ -189,38 +195,8 @@ fn mpc_set_up_errors() {
 /// The washout needs the hexapod DoF names and positive parameters.
 #[test]
 fn washout_set_up_errors() {
-    struct Renamed(Hexapod);
-    impl Chain for Renamed {
-        fn dof(&self) -> usize {
-            6
-        }
-        fn dof_names(&self) -> &[&str] {
-            &["x_h", "y_h", "z_h", "roll", "theta", "psi"]
-        }
-        fn limits(&self) -> &Limits {
-            self.0.limits()
-        }
-        fn jacobian_rows(&self) -> &[usize] {
-            self.0.jacobian_rows()
-        }
-        fn jacobian_cols(&self) -> &[usize] {
-            self.0.jacobian_cols()
-        }
-        fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64; 6]) {
-            self.0.eval(q, qd, qdd, y)
-        }
-        fn eval_with_jacobian(
-            &self,
-            q: &[f64],
-            qd: &[f64],
-            qdd: &[f64],
-            y: &mut [f64; 6],
-            jac: &mut [f64],
-        ) {
-            self.0.eval_with_jacobian(q, qd, qdd, y, jac)
-        }
-    }
-    let err = Washout::new(&Renamed(Hexapod::crp()), WashoutSettings::default())
+    let renamed = edited(|e| e.names[3] = "roll");
+    let err = Washout::new(&renamed, WashoutSettings::default())
         .err()
         .unwrap();
     assert_eq!(err, Error::MissingDof { name: "phi" });

@@ -3,7 +3,7 @@
 //! Stands in for the generated chains until they exist.
 #![allow(dead_code)] // every test binary uses a different part of this module
 
-use mpc::{Chain, Limits};
+use mpc::{integrate, Chain, Limits, State, MAX_DOF};
 
 /// Gravity, m/s².
 pub const G: f64 = 9.81;
@@ -188,4 +188,14 @@ pub fn lateral_sine(a: f64, w: f64) -> impl Fn(f64) -> [f64; 6] {
         r[1] = a * (w * t).sin();
         r
     }
+}
+
+/// The plant: exact integration of `qdd` held for `dt` from `state`.
+pub fn advance(state: &State, qdd: &[f64], dt: f64) -> State {
+    let n = state.dof();
+    let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+    for i in 0..n {
+        (q[i], qd[i]) = integrate(state.q()[i], state.qd()[i], qdd[i], dt);
+    }
+    State::new(&q[..n], &qd[..n]).unwrap()
 }
