@@ -117,12 +117,6 @@ impl<C: Chain> Mpc<C> {
     /// [`Mode::Mrp`]) and builds the QP.
     pub fn new(chain: C, settings: Settings) -> Result<Self, Error> {
         let n = chain.dof();
-        if n > MAX_DOF {
-            return Err(Error::TooManyDof {
-                dof: n,
-                max: MAX_DOF,
-            });
-        }
         if chain.dof_names().len() != n {
             return Err(Error::DimensionMismatch {
                 what: "dof_names",
@@ -130,6 +124,7 @@ impl<C: Chain> Mpc<C> {
                 got: chain.dof_names().len(),
             });
         }
+        // Also rejects more than MAX_DOF DoF.
         let envelope = Envelope::new(chain.limits(), chain.dof_names(), settings.dt())?;
         if settings.mode() == Mode::Mrp {
             let mrp = chain.mrp().ok_or(Error::MrpUnavailable)?;
@@ -306,7 +301,6 @@ impl<C: Chain> Mpc<C> {
     ) -> (Result<Optimum, FallbackReason>, u32, u32) {
         let mode = self.settings.mode();
         let dt = self.settings.dt();
-        let n = self.envelope.dof();
         let max_qps = if mode == Mode::Sqp {
             self.settings.sqp_max_iterations()
         } else {
@@ -333,7 +327,6 @@ impl<C: Chain> Mpc<C> {
                 }
             };
             self.problem.read_inputs(&mut self.trial);
-            let model = model_of(&self.chain, mode);
             let mut change = f64::INFINITY;
             if result.is_err() {
                 self.trial.rollout(state, dt);
@@ -342,27 +335,13 @@ impl<C: Chain> Mpc<C> {
                 if mode != Mode::Sqp {
                     break;
                 }
-                cost = plan_cost(
-                    model,
-                    &self.objective,
-                    &self.best,
-                    &mut self.outputs,
-                    &self.refs,
-                    &self.u_prev[..n],
-                );
+                cost = self.cost_of_best();
             } else {
                 let (mut alpha, mut accepted, before) = (1.0, false, cost);
                 for _ in 0..LINE_SEARCH_STEPS {
                     self.best.blend(&self.lin, &self.trial, alpha);
                     self.best.rollout(state, dt);
-                    let c = plan_cost(
-                        model,
-                        &self.objective,
-                        &self.best,
-                        &mut self.outputs,
-                        &self.refs,
-                        &self.u_prev[..n],
-                    );
+                    let c = self.cost_of_best();
                     if c < cost {
                         cost = c;
                         accepted = true;
@@ -388,6 +367,19 @@ impl<C: Chain> Mpc<C> {
             }
         }
         (result, solves, iterations)
+    }
+
+    /// Nonlinear cost of `self.best`.
+    fn cost_of_best(&mut self) -> f64 {
+        let n = self.envelope.dof();
+        plan_cost(
+            model_of(&self.chain, self.settings.mode()),
+            &self.objective,
+            &self.best,
+            &mut self.outputs,
+            &self.refs,
+            &self.u_prev[..n],
+        )
     }
 
     /// Writes the linearisation of every stage along `self.lin` (or the
