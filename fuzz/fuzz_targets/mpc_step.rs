@@ -1,9 +1,11 @@
 //! `mpc::Mpc::step` on the generated hexapod chain (exact variant, default
 //! settings) with arbitrary reference windows: NaN, infinities, huge and
-//! tiny values, empty and over-long windows.
+//! tiny values, empty and over-long windows. Settings are the defaults
+//! but for the mode and the horizon.
 //!
 //! The input is a byte stream: one byte picks the mode (RTI, SQP, LTI,
-//! MRP), then each step reads a window length (0 to `N + 2` rows), a count
+//! MRP) and the horizon (the default `N = 40`, or `N = 8`, five times
+//! faster per step, so that the fuzzer explores more), then each step reads a window length (0 to `N + 2` rows), a count
 //! of rows given (0 to 8) and those rows of six values each; the rest of
 //! the window repeats the last given row (or rest, `[0, 0, g, 0, 0, 0]`). The
 //! state starts at neutral and follows the commands by `mpc::integrate`,
@@ -33,6 +35,9 @@ const MAX_GIVEN_ROWS: usize = 8;
 
 const MODES: [Mode; 4] = [Mode::Rti, Mode::Sqp, Mode::Lti, Mode::Mrp];
 
+/// Horizons: the default and a short one.
+const HORIZONS: [usize; 2] = [40, 8];
+
 /// Values that break arithmetic: non-finite, extreme and signed zeros.
 const SPECIAL: [f64; 16] = [
     f64::NAN,
@@ -57,10 +62,11 @@ const SPECIAL: [f64; 16] = [
 const REST: [f64; 6] = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
 
 thread_local! {
-    /// One controller per mode, built once (building the QP is costly) and
-    /// reset before every input so that runs are reproducible.
+    /// One controller per mode and horizon, built once (building the QP
+    /// is costly) and reset before every input so that runs are
+    /// reproducible.
     static CONTROLLERS: RefCell<Vec<Option<Mpc<GeneratedChain>>>> =
-        RefCell::new(MODES.iter().map(|_| None).collect());
+        RefCell::new((0..MODES.len() * HORIZONS.len()).map(|_| None).collect());
 }
 
 struct Bytes<'a>(&'a [u8]);
@@ -101,12 +107,17 @@ fuzz_target!(|data: &[u8]| {
     let Some(pick) = input.byte() else {
         return;
     };
-    let m = usize::from(pick) % MODES.len();
+    let k = usize::from(pick) % (MODES.len() * HORIZONS.len());
+    let (mode, horizon) = (MODES[k % MODES.len()], HORIZONS[k / MODES.len()]);
     CONTROLLERS.with(|cell| {
         let mut controllers = cell.borrow_mut();
-        let mpc = controllers[m].get_or_insert_with(|| {
+        let mpc = controllers[k].get_or_insert_with(|| {
             let chain = GeneratedChain::new(Preset::Hexapod, Variant::Exact);
-            let settings = Settings::builder().mode(MODES[m]).build().unwrap();
+            let settings = Settings::builder()
+                .mode(mode)
+                .horizon(horizon)
+                .build()
+                .unwrap();
             Mpc::new(chain, settings).unwrap()
         });
         mpc.reset();
