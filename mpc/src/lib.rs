@@ -59,20 +59,21 @@
 //!
 //! # Horizon and step
 //!
-//! Tracking depends mostly on the preview `N·dt` (20 s runs of the test
-//! hexapod; RMSE of f_x for a 1 m/s² step and of f_y for a 2 m/s², 0.5 rad/s
-//! sine; washout 0.22 and 1.17):
+//! Tracking depends mostly on the preview `N·dt`, the step time on `N`
+//! (20 s runs of the test hexapod; RMSE of f_x for a 1 m/s² step and of f_y
+//! for a 2 m/s², 0.5 rad/s sine; washout 0.216 and 1.17; median step time
+//! on the sine, on the loaded 2-core machine; `cargo bench -p cuegen-mpc
+//! --bench horizon` prints this table):
 //!
-//! | dt (s) | N | preview | step f_x | sine f_y |
-//! |---|---|---|---|---|
-//! | 0.05 | 20 | 1 s | 0.089 | 0.82 |
-//! | 0.05 | 40 | 2 s | 0.076 | 0.70 |
-//! | 0.05 | 60 | 3 s | 0.075 | 0.61 |
-//! | 0.1 | 20 | 2 s | 0.086 | 0.70 |
-//! | 0.02 | 100 | 2 s | 0.069 | 0.70 |
+//! | dt (s) | N | preview | step f_x | sine f_y | step (ms) |
+//! |---|---|---|---|---|---|
+//! | 0.05 | 20 | 1 s | 0.089 | 0.82 | 4.2 |
+//! | 0.05 | 40 | 2 s | 0.076 | 0.70 | 6.2 |
+//! | 0.05 | 60 | 3 s | 0.075 | 0.61 | 10.4 |
+//! | 0.1 | 20 | 2 s | 0.086 | 0.70 | 4.4 |
+//! | 0.02 | 100 | 2 s | 0.069 | 0.70 | 19.0 |
 //!
-//! The step time grows about linearly with N, so the default is dt = 0.05 s
-//! with N = 40: a 2 s preview at 20 Hz.
+//! The default is dt = 0.05 s with N = 40: a 2 s preview at 20 Hz.
 #![warn(missing_docs)]
 
 mod chain;
