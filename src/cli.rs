@@ -161,6 +161,9 @@ pub struct BenchArgs {
     /// Approximate wall time per measured function, seconds.
     #[arg(long, default_value_t = 0.3)]
     pub seconds: f64,
+    /// Skip the MPC timings (about two minutes).
+    #[arg(long)]
+    pub skip_mpc: bool,
 }
 
 /// Arguments of `cuegen paper`.

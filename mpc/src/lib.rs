@@ -106,7 +106,7 @@ pub use error::Error;
 pub use generated::{presets, GeneratedChain};
 pub use integrator::{position_range, step as integrate};
 pub use metrics::Metrics;
-pub use mpc::{Mpc, Stats};
+pub use mpc::{Mpc, Stats, StepTimes};
 pub use plan::Plan;
 pub use reference::{Reference, ReferenceError};
 pub use reference_input::{

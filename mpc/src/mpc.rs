@@ -1,6 +1,6 @@
 //! The MPC: shift, linearise, update the QP in place, solve, check, apply.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use crate::chain::Chain;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
@@ -27,6 +27,17 @@ pub struct Stats {
     pub qp_solves: u64,
     /// Interior-point iterations over all QPs.
     pub solver_iterations: u64,
+}
+
+/// Where the time of the last [`Mpc::step`] went (summed over its QPs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepTimes {
+    /// Linearising the chain along the plan and writing it into the QP.
+    pub linearise: Duration,
+    /// Pushing the new QP data into Clarabel (`update_A/b/q`).
+    pub qp_update: Duration,
+    /// Clarabel's `solve`.
+    pub solve: Duration,
 }
 
 /// Model-predictive motion cueing on a [`Chain`].
@@ -99,6 +110,7 @@ pub struct Mpc<C: Chain> {
     qdd_scale: [f64; MAX_DOF],
     u_prev: [f64; MAX_DOF],
     stats: Stats,
+    times: StepTimes,
 }
 
 struct Lti {
@@ -182,8 +194,14 @@ impl<C: Chain> Mpc<C> {
             qdd_scale,
             u_prev: [0.0; MAX_DOF],
             stats: Stats::default(),
+            times: StepTimes::default(),
             settings,
         })
+    }
+
+    /// Where the time of the last step went.
+    pub fn last_step_times(&self) -> StepTimes {
+        self.times
     }
 
     /// The settings.
@@ -241,6 +259,7 @@ impl<C: Chain> Mpc<C> {
     /// One control step from the measured `state` (see the type docs).
     pub fn step(&mut self, state: &State, reference: &[[f64; 6]]) -> Command {
         let start = Instant::now();
+        self.times = StepTimes::default();
         let n = self.envelope.dof();
         self.stats.steps += 1;
         self.plan.shift();
@@ -311,8 +330,13 @@ impl<C: Chain> Mpc<C> {
         let mut result = Err(FallbackReason::DeadlineMiss);
         let mut cost = f64::INFINITY;
         while solves < max_qps {
+            let t = Instant::now();
             self.linearise(state);
+            self.times.linearise += t.elapsed();
             let (outcome, its) = self.problem.solve(mode != Mode::Lti);
+            let (update, solve) = self.problem.last_times();
+            self.times.qp_update += update;
+            self.times.solve += solve;
             solves += 1;
             iterations += its;
             let reduced = match outcome {

@@ -109,6 +109,8 @@ struct Deadline {
 
 /// The QP and its Clarabel solver.
 pub(crate) struct Problem {
+    /// Time of the last in-place update and of the last Clarabel solve.
+    last_times: (std::time::Duration, std::time::Duration),
     layout: Layout,
     dt: f64,
     solver: DefaultSolver<f64>,
@@ -323,6 +325,7 @@ impl Problem {
         });
 
         let mut problem = Problem {
+            last_times: Default::default(),
             layout,
             dt,
             solver,
@@ -423,6 +426,7 @@ impl Problem {
     /// Pushes the data into Clarabel (`A` only if `update_a`) and solves.
     /// Returns the outcome and the interior-point iterations.
     pub fn solve(&mut self, update_a: bool) -> (QpOutcome, u32) {
+        let start = Instant::now();
         let updated = (if update_a {
             self.solver.update_A(&self.a_nz)
         } else {
@@ -434,7 +438,9 @@ impl Problem {
             // Unreachable with presolve off and zeros kept; reported, not hidden.
             return (QpOutcome::Failed(QpFailure::Numerical), 0);
         }
+        let solve_start = Instant::now();
         self.solver.solve();
+        self.last_times = (solve_start - start, solve_start.elapsed());
         let outcome = match self.solver.solution.status {
             SolverStatus::Solved => QpOutcome::Solved,
             SolverStatus::AlmostSolved => QpOutcome::Reduced,
@@ -447,6 +453,11 @@ impl Problem {
             _ => QpOutcome::Failed(QpFailure::Numerical),
         };
         (outcome, self.solver.solution.iterations)
+    }
+
+    /// Durations of the last QP update and Clarabel solve.
+    pub fn last_times(&self) -> (std::time::Duration, std::time::Duration) {
+        self.last_times
     }
 
     /// Copies the solved inputs into `traj` (states are left to the caller,

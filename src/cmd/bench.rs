@@ -31,9 +31,91 @@ struct EvalRow {
     y_jac_ns_p99: f64,
 }
 
+/// One row of the `mpc` table (the JSON contract; fields only added).
+#[derive(Serialize)]
+struct MpcRow {
+    chain: String,
+    horizon: usize,
+    steps: usize,
+    step_us_p50: f64,
+    step_us_p99: f64,
+    step_us_max: f64,
+    linearise_us_p50: f64,
+    linearise_us_p99: f64,
+    update_us_p50: f64,
+    update_us_p99: f64,
+    solve_us_p50: f64,
+    solve_us_p99: f64,
+    solve_us_max: f64,
+    iterations_mean: f64,
+}
+
 #[derive(Serialize)]
 struct BenchJson {
     eval: Vec<EvalRow>,
+    mpc: Vec<MpcRow>,
+}
+
+/// Horizons the MPC is timed at.
+const HORIZONS: [usize; 3] = [20, 40, 80];
+
+/// Times the RTI MPC in closed loop on the urban scenario: whole step and
+/// its phases, µs, per step.
+fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
+    use mpc::{Chain, Mpc, Scenario, Settings, State};
+    let chain = mpc::GeneratedChain::new(preset, Variant::Exact);
+    let settings = Settings::builder()
+        .horizon(horizon)
+        .build()
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    let dt = settings.dt();
+    let reference = Scenario::Urban
+        .reference(dt)
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    let mut mpc =
+        Mpc::new(&chain as &dyn Chain, settings).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let n = chain.dof();
+    let mut state = State::neutral(n).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let rows = reference.samples();
+    let (mut step, mut lin, mut upd, mut sol) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut iterations = 0u64;
+    let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+    for k in 0..rows.len() {
+        let t = Instant::now();
+        let cmd = mpc.step(&state, &rows[k..]);
+        step.push(t.elapsed().as_secs_f64() * 1e6);
+        let times = mpc.last_step_times();
+        lin.push(times.linearise.as_secs_f64() * 1e6);
+        upd.push(times.qp_update.as_secs_f64() * 1e6);
+        sol.push(times.solve.as_secs_f64() * 1e6);
+        iterations += u64::from(cmd.solver_iterations());
+        for i in 0..n {
+            (q[i], qd[i]) = mpc::integrate(state.q()[i], state.qd()[i], cmd.qdd()[i], dt);
+        }
+        state = State::new(&q, &qd).map_err(|e| CliError::Runtime(e.to_string()))?;
+    }
+    let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let (step_max, solve_max) = (max(&step), max(&sol));
+    let (s50, s99) = median_p99(&mut step);
+    let (l50, l99) = median_p99(&mut lin);
+    let (u50, u99) = median_p99(&mut upd);
+    let (q50, q99) = median_p99(&mut sol);
+    Ok(MpcRow {
+        chain: preset.name().to_owned(),
+        horizon,
+        steps: rows.len(),
+        step_us_p50: s50,
+        step_us_p99: s99,
+        step_us_max: step_max,
+        linearise_us_p50: l50,
+        linearise_us_p99: l99,
+        update_us_p50: u50,
+        update_us_p99: u99,
+        solve_us_p50: q50,
+        solve_us_p99: q99,
+        solve_us_max: solve_max,
+        iterations_mean: iterations as f64 / rows.len() as f64,
+    })
 }
 
 /// Median and 99th percentile of `samples` (sorted in place).
@@ -126,6 +208,22 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             args.seconds
         )));
     }
+    let mut mpc_rows = Vec::new();
+    if !args.skip_mpc {
+        let bar = ProgressBar::new((Preset::ALL.len() * HORIZONS.len()) as u64).with_style(
+            ProgressStyle::with_template("MPC {msg:24} [{bar:30}] {pos}/{len} {eta}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        for p in Preset::ALL {
+            for n in HORIZONS {
+                bar.set_message(format!("{p} N={n}"));
+                mpc_rows.push(bench_mpc(p, n)?);
+                bar.inc(1);
+            }
+        }
+        bar.finish_and_clear();
+    }
     let jobs: Vec<(Preset, Variant, bool)> = Preset::ALL
         .into_iter()
         .flat_map(|p| {
@@ -155,8 +253,11 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
     }
     bar.finish_and_clear();
     if args.json {
-        let text = serde_json::to_string(&BenchJson { eval: rows })
-            .map_err(|e| CliError::Runtime(e.to_string()))?;
+        let text = serde_json::to_string(&BenchJson {
+            eval: rows,
+            mpc: mpc_rows,
+        })
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
         return Ok(text + "\n");
     }
     let _ = writeln!(out, "ns per call (median / p99 over batches of {BATCH} calls, {STATES} states within the limits)");
@@ -171,6 +272,23 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             "{:<16} {:<12} {:<10} {:>7.1} / {:>6.1} {:>7.1} / {:>6.1}",
             r.chain, r.variant, r.backend, r.y_ns, r.y_ns_p99, r.y_jac_ns, r.y_jac_ns_p99
         );
+    }
+    if !mpc_rows.is_empty() {
+        let _ = writeln!(out, "\nRTI MPC in closed loop on the urban scenario, µs per step (median / p99), dt = 0.05 s");
+        let _ = writeln!(
+            out,
+            "{:<16} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6}",
+            "chain", "N", "step", "max", "linearise", "QP update", "Clarabel solve", "iters"
+        );
+        for r in &mpc_rows {
+            let _ = writeln!(
+                out,
+                "{:<16} {:>4} {:>8.0} / {:>7.0} {:>9.0} {:>7.0} / {:>6.0} {:>7.0} / {:>6.0} {:>8.0} / {:>7.0} {:>6.1}",
+                r.chain, r.horizon, r.step_us_p50, r.step_us_p99, r.step_us_max, r.linearise_us_p50,
+                r.linearise_us_p99, r.update_us_p50, r.update_us_p99, r.solve_us_p50, r.solve_us_p99,
+                r.iterations_mean
+            );
+        }
     }
     Ok(out)
 }
