@@ -205,10 +205,10 @@ pub fn stats(delta: &[[f64; 3]]) -> DeltaStats {
     };
     for d in delta {
         s.max_norm = s.max_norm.max(norm(*d));
-        for i in 0..3 {
-            s.max_abs[i] = s.max_abs[i].max(d[i].abs());
-            s.min[i] = s.min[i].min(d[i]);
-            s.max[i] = s.max[i].max(d[i]);
+        for (i, &v) in d.iter().enumerate() {
+            s.max_abs[i] = s.max_abs[i].max(v.abs());
+            s.min[i] = s.min[i].min(v);
+            s.max[i] = s.max[i].max(v);
         }
     }
     s

@@ -322,7 +322,11 @@ pub fn read_reference(
                 // keeps huge (or, for t0 = -1e308 and t = 1e308, infinite)
                 // spans out of `sample_count`, whose `+ 1` would overflow.
                 let span = t - r.t0;
-                if !(span / dt < MAX_SAMPLES as f64) || sample_count(span, dt) > MAX_SAMPLES {
+                let ratio = span / dt;
+                if ratio.is_nan()
+                    || ratio >= MAX_SAMPLES as f64
+                    || sample_count(span, dt) > MAX_SAMPLES
+                {
                     return Err(ReferenceInputError::TooLong {
                         file,
                         line,

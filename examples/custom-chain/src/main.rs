@@ -65,8 +65,8 @@ mod tests {
         qd[7] = 0.5;
         let o = rail::eval(&[0.0; 8], &qd, &[0.0; 8]);
         let expected = [0.0, -0.35 * 0.25, 9.81];
-        for i in 0..3 {
-            assert!((o.f_crp[i] - expected[i]).abs() < 1e-15, "{:?}", o.f_crp);
+        for (got, want) in o.f_crp.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-15, "{:?}", o.f_crp);
         }
     }
 }
