@@ -9,14 +9,8 @@ use mpc::{Chain, GeneratedChain};
 /// 64 seeded states (q in [-0.5, 0.5], qd in [-1, 1], qdd in [-2, 2], like
 /// the CasADi peer harness), cycled so that no call repeats its input.
 fn states(n: usize) -> Vec<[Vec<f64>; 3]> {
-    let mut s: u64 = 0x1234;
-    let mut unit = move || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = cuegen::rng::SplitMix64::new(0x1234);
+    let mut unit = move || rng.unit();
     (0..64)
         .map(|_| {
             let q = (0..n).map(|_| unit() - 0.5).collect();

@@ -8,4 +8,5 @@ pub mod cueing_comparison;
 pub mod false_cues;
 pub mod forcing;
 pub mod paper;
+pub mod rng;
 pub mod soak;

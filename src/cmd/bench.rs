@@ -127,14 +127,8 @@ pub fn median_p99(samples: &mut [f64]) -> (f64, f64) {
 
 /// Seeded states within the chain's limits: (q, qd, qdd) per state.
 fn states(chain: &kinematics_gen::Chain) -> Vec<[Vec<f64>; 3]> {
-    let mut s: u64 = 0x5eed;
-    let mut unit = move || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = cuegen::rng::SplitMix64::new(0x5eed);
+    let mut unit = move || rng.unit();
     let mut pick = |r: kinematics_gen::Range| r.min + (r.max - r.min) * unit();
     (0..STATES)
         .map(|_| {
