@@ -208,6 +208,13 @@ pub struct ControllerArgs {
     /// MPC horizon in steps (default: the MPC default).
     #[arg(long)]
     pub horizon: Option<usize>,
+    /// QP intervals: uniform (one per step), growing (the default: 1, 1, 1,
+    /// 1, 2, 2, 2, 2, 4, … steps) or block lengths in steps like 1,1,2,4.
+    #[arg(long)]
+    pub blocking: Option<mpc::Blocking>,
+    /// Clarabel tolerance (default: the MPC default).
+    #[arg(long)]
+    pub solver_tolerance: Option<f64>,
 }
 
 /// Arguments of `cuegen cue`.

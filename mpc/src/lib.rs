@@ -10,11 +10,18 @@
 //! # Formulation
 //!
 //! Per DoF a double integrator `x = [q, qd]`, `u = qdd`, discretised
-//! exactly (zero-order hold). The QP is sparse, with per stage the inputs,
-//! the linearised outputs `y = [f_crp, ω]`, two tilt-rate slacks and the
-//! next state as variables; dynamics and the output linearisation
-//! `y_k = ȳ_k + J_k (w_k − w̄_k)` are equalities, box limits two
-//! nonnegative rows each, and the terminal stoppability condition
+//! exactly (zero-order hold). The horizon of `N` steps of `dt` is grouped
+//! into intervals of one or more steps ([`Blocking`], move blocking on a
+//! non-uniform grid): by default 1, 1, 1, 1, 2, 2, 2, 2, 4, … steps, so 14
+//! QP stages cover `N = 40`. Each interval is one exact step of its own
+//! length with one input; its stage cost counts once per step it spans,
+//! against the reference averaged over it. The QP is sparse, with per stage
+//! the inputs, the linearised outputs `y = [f_crp, ω]`, two tilt-rate
+//! slacks, the state-bound slacks and the next state as variables; dynamics
+//! and the output linearisation `y_k = ȳ_k + J_k (w_k − w̄_k)` are
+//! equalities, box limits two nonnegative rows each (hard on the inputs,
+//! soft with an exact L1 penalty on positions and velocities, so that the
+//! QP is feasible from every state), and the terminal stoppability condition
 //! `qd_N² ≤ 2a (q_max − q_N)` (and the mirror) two 3-dimensional
 //! second-order cones per DoF: exact continuous braking, convex, cheaper
 //! than a polyhedral approximation and far less restrictive than
@@ -82,6 +89,7 @@ mod csc;
 mod cueing;
 mod error;
 mod generated;
+mod grid;
 mod integrator;
 mod metrics;
 mod mpc;
@@ -104,6 +112,7 @@ pub use command::{Command, FallbackAction, FallbackReason, QpFailure, Status};
 pub use cueing::MotionCueing;
 pub use error::Error;
 pub use generated::{presets, GeneratedChain};
+pub use grid::Blocking;
 pub use integrator::{position_range, step as integrate};
 pub use metrics::Metrics;
 pub use mpc::{Mpc, Stats, StepTimes};

@@ -6,6 +6,7 @@ use crate::chain::Chain;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
 use crate::error::Error;
+use crate::grid::TimeGrid;
 use crate::objective::Objective;
 use crate::plan::{Plan, Trajectory};
 use crate::problem::{Problem, QpOutcome};
@@ -93,6 +94,7 @@ pub struct Mpc<C: Chain> {
     envelope: Envelope,
     objective: Objective,
     problem: Problem,
+    grid: TimeGrid,
     /// Fixed linearisation of [`Mode::Lti`].
     lti: Option<Lti>,
     /// The last accepted plan, shifted once per step since.
@@ -153,12 +155,14 @@ impl<C: Chain> Mpc<C> {
         let model = model_of(&chain, settings.mode());
         validate_pattern(model)?;
         let objective = Objective::new(&settings, &envelope);
+        let grid = TimeGrid::new(settings.blocks(), settings.dt());
         let zeros = [0.0; MAX_DOF];
         let mut y0 = [0.0; 6];
         let mut jac = vec![0.0; model.jacobian_rows().len()];
         model.eval_with_jacobian(&zeros[..n], &zeros[..n], &zeros[..n], &mut y0, &mut jac);
         let problem = Problem::new(
             &settings,
+            &grid,
             &envelope,
             &objective,
             model.jacobian_rows(),
@@ -166,7 +170,7 @@ impl<C: Chain> Mpc<C> {
             &y0,
             &jac,
         )?;
-        let horizon = settings.horizon();
+        let horizon = grid.intervals();
         let lti = (settings.mode() == Mode::Lti).then(|| Lti {
             y0,
             jac: jac.clone(),
@@ -181,6 +185,7 @@ impl<C: Chain> Mpc<C> {
             envelope,
             objective,
             problem,
+            grid,
             lti,
             plan: Trajectory::new(n, horizon),
             plan_valid: 0,
@@ -221,13 +226,13 @@ impl<C: Chain> Mpc<C> {
 
     /// The current plan.
     pub fn plan(&self) -> Plan<'_> {
-        Plan::new(&self.plan)
+        Plan::new(&self.plan, &self.grid)
     }
 
     /// Forgets the plan, the last command and the counters.
     pub fn reset(&mut self) {
-        let (n, horizon) = (self.envelope.dof(), self.settings.horizon());
-        self.plan = Trajectory::new(n, horizon);
+        let (n, intervals) = (self.envelope.dof(), self.grid.intervals());
+        self.plan = Trajectory::new(n, intervals);
         self.plan_valid = 0;
         self.plan_prev = [0.0; MAX_DOF];
         self.u_prev = [0.0; MAX_DOF];
@@ -239,17 +244,18 @@ impl<C: Chain> Mpc<C> {
     /// nonlinear model chain (the MRP chain in [`Mode::Mrp`]). Diagnostic;
     /// it may allocate. Returns NaN for an empty or non-finite window.
     pub fn plan_cost(&self, reference: &[[f64; 6]]) -> f64 {
-        let mut refs = vec![[0.0; 6]; self.settings.horizon()];
-        if fill_window(&mut refs, reference).is_err() {
+        let mut refs = vec![[0.0; 6]; self.grid.intervals()];
+        if fill_window(&mut refs, reference, &self.grid, self.settings.horizon()).is_err() {
             return f64::NAN;
         }
-        let mut outputs = vec![[0.0; 6]; self.settings.horizon()];
+        let mut outputs = vec![[0.0; 6]; self.grid.intervals()];
         let model = model_of(&self.chain, self.settings.mode());
         let n = self.envelope.dof();
         plan_cost(
             model,
             &self.objective,
             &self.plan,
+            &self.grid,
             &mut outputs,
             &refs,
             &self.plan_prev[..n],
@@ -262,7 +268,7 @@ impl<C: Chain> Mpc<C> {
         self.times = StepTimes::default();
         let n = self.envelope.dof();
         self.stats.steps += 1;
-        self.plan.shift();
+        self.plan.shift(&self.grid);
         self.plan_valid = self.plan_valid.saturating_sub(1);
         if state.dof() != n {
             return self.blind_fallback(FallbackReason::StateDimension {
@@ -270,8 +276,13 @@ impl<C: Chain> Mpc<C> {
                 got: state.dof(),
             });
         }
-        self.plan.rollout(state, self.settings.dt());
-        if let Err(reason) = fill_window(&mut self.refs, reference) {
+        self.plan.rollout(state, &self.grid);
+        if let Err(reason) = fill_window(
+            &mut self.refs,
+            reference,
+            &self.grid,
+            self.settings.horizon(),
+        ) {
             return self.fallback(state, reason, 0, 0);
         }
         if let Some(budget) = self.settings.deadline() {
@@ -319,7 +330,6 @@ impl<C: Chain> Mpc<C> {
         start: Instant,
     ) -> (Result<Optimum, FallbackReason>, u32, u32) {
         let mode = self.settings.mode();
-        let dt = self.settings.dt();
         let max_qps = if mode == Mode::Sqp {
             self.settings.sqp_max_iterations()
         } else {
@@ -353,7 +363,7 @@ impl<C: Chain> Mpc<C> {
             self.problem.read_inputs(&mut self.trial);
             let mut change = f64::INFINITY;
             if result.is_err() {
-                self.trial.rollout(state, dt);
+                self.trial.rollout(state, &self.grid);
                 std::mem::swap(&mut self.best, &mut self.trial);
                 result = Ok(Optimum { reduced });
                 if mode != Mode::Sqp {
@@ -364,7 +374,7 @@ impl<C: Chain> Mpc<C> {
                 let (mut alpha, mut accepted, before) = (1.0, false, cost);
                 for _ in 0..LINE_SEARCH_STEPS {
                     self.best.blend(&self.lin, &self.trial, alpha);
-                    self.best.rollout(state, dt);
+                    self.best.rollout(state, &self.grid);
                     let c = self.cost_of_best();
                     if c < cost {
                         cost = c;
@@ -400,6 +410,7 @@ impl<C: Chain> Mpc<C> {
             model_of(&self.chain, self.settings.mode()),
             &self.objective,
             &self.best,
+            &self.grid,
             &mut self.outputs,
             &self.refs,
             &self.u_prev[..n],
@@ -416,7 +427,7 @@ impl<C: Chain> Mpc<C> {
             return;
         }
         let model = model_of(&self.chain, self.settings.mode());
-        for k in 0..self.settings.horizon() {
+        for k in 0..self.grid.intervals() {
             let mut y = [0.0; 6];
             model.eval_with_jacobian(
                 self.lin.q(k),
@@ -501,6 +512,7 @@ fn plan_cost(
     model: &dyn Chain,
     objective: &Objective,
     traj: &Trajectory,
+    grid: &TimeGrid,
     outputs: &mut [[f64; 6]],
     refs: &[[f64; 6]],
     u_prev: &[f64],
@@ -508,12 +520,19 @@ fn plan_cost(
     for (k, y) in outputs.iter_mut().enumerate() {
         model.eval(traj.q(k), traj.qd(k), traj.qdd(k), y);
     }
-    objective.evaluate(traj, outputs, refs, u_prev)
+    objective.evaluate(traj, grid, outputs, refs, u_prev)
 }
 
-/// Copies `reference` into the horizon window `refs`, holding the last row.
-fn fill_window(refs: &mut [[f64; 6]], reference: &[[f64; 6]]) -> Result<(), FallbackReason> {
-    let used = reference.len().min(refs.len());
+/// Averages the first `horizon` rows of `reference` over each interval of
+/// `grid` into `refs` (the stage cost of an interval stands for all its
+/// steps), holding the last row; every used row must be finite.
+fn fill_window(
+    refs: &mut [[f64; 6]],
+    reference: &[[f64; 6]],
+    grid: &TimeGrid,
+    horizon: usize,
+) -> Result<(), FallbackReason> {
+    let used = reference.len().min(horizon);
     if used == 0 {
         return Err(FallbackReason::EmptyReference);
     }
@@ -524,7 +543,17 @@ fn fill_window(refs: &mut [[f64; 6]], reference: &[[f64; 6]]) -> Result<(), Fall
         return Err(FallbackReason::NonFiniteReference { sample });
     }
     for (k, r) in refs.iter_mut().enumerate() {
-        *r = reference[k.min(used - 1)];
+        let (from, to) = (grid.step_of(k), grid.step_of(k + 1));
+        *r = [0.0; 6];
+        for step in from..to {
+            let row = &reference[step.min(used - 1)];
+            for c in 0..6 {
+                r[c] += row[c];
+            }
+        }
+        for x in r.iter_mut() {
+            *x /= (to - from) as f64;
+        }
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! same numbers, and the nonlinear cost (SQP merit, [`crate::Mpc::plan_cost`])
 //! is evaluated with them.
 
+use crate::grid::TimeGrid;
 use crate::plan::Trajectory;
 use crate::safety::Envelope;
 use crate::settings::Settings;
@@ -79,11 +80,14 @@ impl Objective {
         c
     }
 
-    /// Full cost of a trajectory whose outputs are `outputs[k]`, against the
-    /// references `refs[k]`, after the command `u_prev`.
+    /// Full cost of a trajectory on `grid` whose outputs at the nodes are
+    /// `outputs[k]`, against the references `refs[k]`, after the command
+    /// `u_prev`. Each interval's stage cost counts once per step it spans
+    /// (the jerk term once per input change).
     pub fn evaluate(
         &self,
         traj: &Trajectory,
+        grid: &TimeGrid,
         outputs: &[[f64; 6]],
         refs: &[[f64; 6]],
         u_prev: &[f64],
@@ -92,16 +96,18 @@ impl Objective {
         let horizon = outputs.len();
         let mut cost = 0.0;
         for k in 0..horizon {
-            cost += self.output_cost(&outputs[k], &refs[k]);
+            let weight = grid.steps(k) as f64;
+            let mut stage = self.output_cost(&outputs[k], &refs[k]);
             let u = traj.qdd(k);
             let before = if k == 0 { u_prev } else { traj.qdd(k - 1) };
             let (q, qd) = (traj.q(k + 1), traj.qd(k + 1));
             for i in 0..n {
-                cost += self.input[i] * u[i] * u[i]
-                    + self.input_rate[i] * (u[i] - before[i]).powi(2)
+                stage += self.input[i] * u[i] * u[i]
                     + self.position[i] * q[i] * q[i]
                     + self.velocity[i] * qd[i] * qd[i];
+                cost += self.input_rate[i] * (u[i] - before[i]).powi(2);
             }
+            cost += weight * stage;
         }
         let (q, qd) = (traj.q(horizon), traj.qd(horizon));
         for i in 0..n {

@@ -1,5 +1,7 @@
-//! Trajectories over the horizon: states `x_0..x_N`, inputs `u_0..u_{N−1}`.
+//! Trajectories on the QP's time grid: states `x_0..x_M` at the nodes,
+//! inputs `u_0..u_{M−1}` held over the intervals.
 
+use crate::grid::TimeGrid;
 use crate::integrator;
 use crate::state::State;
 
@@ -7,7 +9,7 @@ use crate::state::State;
 #[derive(Clone, Debug)]
 pub(crate) struct Trajectory {
     dof: usize,
-    horizon: usize,
+    intervals: usize,
     q: Vec<f64>,
     qd: Vec<f64>,
     qdd: Vec<f64>,
@@ -15,13 +17,13 @@ pub(crate) struct Trajectory {
 
 impl Trajectory {
     /// All-zero trajectory.
-    pub fn new(dof: usize, horizon: usize) -> Self {
+    pub fn new(dof: usize, intervals: usize) -> Self {
         Trajectory {
             dof,
-            horizon,
-            q: vec![0.0; (horizon + 1) * dof],
-            qd: vec![0.0; (horizon + 1) * dof],
-            qdd: vec![0.0; horizon * dof],
+            intervals,
+            q: vec![0.0; (intervals + 1) * dof],
+            qd: vec![0.0; (intervals + 1) * dof],
+            qdd: vec![0.0; intervals * dof],
         }
     }
 
@@ -41,21 +43,27 @@ impl Trajectory {
         &mut self.qdd[k * self.dof..(k + 1) * self.dof]
     }
 
-    /// Drops the first input and repeats the last one (moving the tail
-    /// forward leaves the last block in place).
-    pub fn shift(&mut self) {
-        self.qdd.copy_within(self.dof.., 0);
+    /// Moves the inputs one step of `dt` forward in time: node `k` takes
+    /// the input the plan held one step after it (the last is repeated).
+    pub fn shift(&mut self, grid: &TimeGrid) {
+        let n = self.dof;
+        for k in 0..self.intervals {
+            let from = grid.shift_source(k);
+            self.qdd.copy_within(from * n..(from + 1) * n, k * n);
+        }
     }
 
-    /// Recomputes the states from `x0` by exact integration of the inputs.
-    pub fn rollout(&mut self, x0: &State, dt: f64) {
+    /// Recomputes the states from `x0` by exact integration of the inputs
+    /// over the intervals of `grid`.
+    pub fn rollout(&mut self, x0: &State, grid: &TimeGrid) {
         let n = self.dof;
         self.q[..n].copy_from_slice(x0.q());
         self.qd[..n].copy_from_slice(x0.qd());
-        for k in 0..self.horizon {
+        for k in 0..self.intervals {
+            let h = grid.duration(k);
             for i in 0..n {
                 let j = k * n + i;
-                let (q1, qd1) = integrator::step(self.q[j], self.qd[j], self.qdd[j], dt);
+                let (q1, qd1) = integrator::step(self.q[j], self.qd[j], self.qdd[j], h);
                 self.q[j + n] = q1;
                 self.qd[j + n] = qd1;
             }
@@ -87,10 +95,11 @@ impl Trajectory {
     }
 }
 
-/// Read-only view of the MPC's current plan: states `x_0..=x_N` (with
-/// `x_0` the state of the last step) and inputs `u_0..u_{N−1}` (with `u_0`
-/// the optimiser's first input; after a fallback the plan is the shifted
-/// previous one).
+/// Read-only view of the MPC's current plan on its time grid (see
+/// [`crate::Blocking`]): states `x_0..=x_M` at the nodes (with `x_0` the
+/// state of the last step) and inputs `u_0..u_{M−1}` held over the
+/// intervals (with `u_0` the optimiser's first input; after a fallback the
+/// plan is the shifted previous one).
 ///
 /// # Example
 ///
@@ -111,35 +120,42 @@ impl Trajectory {
 /// let mut mpc = Mpc::new(Point(limits), Settings::builder().horizon(10).build().unwrap()).unwrap();
 /// mpc.step(&State::neutral(1).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
 /// let plan = mpc.plan();
-/// assert_eq!(plan.horizon(), 10);
-/// assert!(plan.q(10)[0] > 0.0); // it accelerated forward
+/// assert_eq!(plan.intervals(), 7); // blocks 1, 1, 1, 1, 2, 2, 2
+/// assert_eq!(plan.step_of(7), 10);
+/// assert!(plan.q(7)[0] > 0.0); // it accelerated forward
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Plan<'a> {
     traj: &'a Trajectory,
+    grid: &'a TimeGrid,
 }
 
 impl<'a> Plan<'a> {
-    pub(crate) fn new(traj: &'a Trajectory) -> Self {
-        Plan { traj }
+    pub(crate) fn new(traj: &'a Trajectory, grid: &'a TimeGrid) -> Self {
+        Plan { traj, grid }
     }
 
-    /// Horizon `N`.
-    pub fn horizon(&self) -> usize {
-        self.traj.horizon
+    /// Number of intervals `M` (nodes `0..=M`).
+    pub fn intervals(&self) -> usize {
+        self.traj.intervals
     }
 
-    /// Positions at step `k ∈ 0..=N`.
+    /// Time of node `k ∈ 0..=M` in steps of `dt` from now.
+    pub fn step_of(&self, k: usize) -> usize {
+        self.grid.step_of(k)
+    }
+
+    /// Positions at node `k ∈ 0..=M`.
     pub fn q(&self, k: usize) -> &'a [f64] {
         self.traj.q(k)
     }
 
-    /// Velocities at step `k ∈ 0..=N`.
+    /// Velocities at node `k ∈ 0..=M`.
     pub fn qd(&self, k: usize) -> &'a [f64] {
         self.traj.qd(k)
     }
 
-    /// Inputs at step `k ∈ 0..N`.
+    /// Inputs held over interval `k ∈ 0..M`.
     pub fn qdd(&self, k: usize) -> &'a [f64] {
         self.traj.qdd(k)
     }

@@ -1,24 +1,36 @@
 //! The sparse QP of the MPC, built once with a fixed sparsity pattern and
 //! updated in place each step.
 //!
-//! Variables, stage by stage (`k = 0..N`): `u_k` (n), `y_k` (6, the
-//! linearised outputs), `σ_k` (2 tilt-rate slacks, if the tilt limit is on),
-//! `q_{k+1}` (n), `qd_{k+1}` (n). The initial state is data. Constraints in
-//! Clarabel form `A z + s = b`, `s ∈ K`:
+//! Stages `k = 0..M` are the intervals of the [`TimeGrid`], of `h_k`
+//! seconds each. Variables, stage by stage: `u_k` (n), `y_k` (6, the
+//! linearised outputs at node `k`), `σ_k` (2 tilt-rate slacks, if the tilt
+//! limit is on), `ξ_{k+1}` (n state-bound slacks), `q_{k+1}` (n),
+//! `qd_{k+1}` (n). The initial state is data. Constraints in Clarabel form
+//! `A z + s = b`, `s ∈ K`:
 //!
-//! * zero cone: exact double-integrator dynamics
+//! * zero cone: exact double-integrator dynamics over `h_k`
 //!   `x_{k+1} = Φ x_k + Γ u_k`, and the output linearisation
 //!   `y_k − J_k w_k = ȳ_k − J_k w̄_k` with `w = [q, qd, qdd]`;
-//! * nonnegative cone: box bounds of `u`, `q`, `qd` (two rows each, bounds
-//!   from [`Envelope::qp_bounds`]; Clarabel 0.11 has no box cone, and all
-//!   bounds are finite so presolve never removes rows), and the soft tilt
-//!   limit `|y_ω,a − r_a| ≤ ω_tilt + σ_a`, `σ ≥ 0`;
-//! * second-order cones: the terminal stoppability `qd_N² ≤ 2 a (q_hi − q_N)`
-//!   and `qd_N² ≤ 2 a (q_N − q_lo)` per DoF, each the rotated cone
-//!   `‖(2 qd, h − 2a)‖ ≤ h + 2a` with `h` the distance to the bound. This is
-//!   exact continuous braking at full deceleration (no inner approximation,
-//!   no forced stop `qd_N = 0`), and convex, so it costs two 3-dimensional
-//!   cones per DoF.
+//! * nonnegative cone: box bounds of `u` (hard), `q` and `qd` (soft: each
+//!   DoF's bounds at a node share one slack `ξ ≥ 0` in units of its
+//!   half-ranges, with the exact penalty [`STATE_SLACK_PENALTY`]), two rows
+//!   each (bounds from [`Envelope::qp_bounds`]; Clarabel 0.11 has no box
+//!   cone, and all bounds are finite so presolve never removes rows), and
+//!   the soft tilt limit `|y_ω,a − r_a| ≤ ω_tilt + σ_a`, `σ ≥ 0`;
+//! * second-order cones: the terminal stoppability
+//!   `qd_M² ≤ 2 a (q_hi + s_q ξ_M − q_M)` and its mirror per DoF, each the
+//!   rotated cone `‖(2 qd, h − 2a)‖ ≤ h + 2a` with `h` the distance to the
+//!   (relaxed) bound. This is exact continuous braking at full deceleration
+//!   (no inner approximation, no forced stop `qd_M = 0`), and convex, so it
+//!   costs two 3-dimensional cones per DoF.
+//!
+//! Only the inputs' bounds are hard, and they always admit a solution, so
+//! the QP is feasible from every state: a state the exact safety check
+//! admits but the QP's margins do not (after a reduced-accuracy solve, or
+//! when a shifted plan no longer fits the grid) costs slack instead of an
+//! infeasible QP. The penalty is exact: where the hard bounds are
+//! feasible, the slacks are zero. Safety never rests on the QP: every
+//! command passes [`Envelope::is_admissible`] before it is applied.
 //!
 //! Only `A`'s Jacobian entries, `b` (initial state, linearisation offsets,
 //! tilt references) and `q` (references, last command) change; `P` is
@@ -36,6 +48,7 @@ use clarabel::solver::{
 use crate::command::QpFailure;
 use crate::csc::Triplets;
 use crate::error::Error;
+use crate::grid::TimeGrid;
 use crate::integrator;
 use crate::objective::{Objective, TILT_AXES};
 use crate::plan::Trajectory;
@@ -46,6 +59,11 @@ use crate::state::{State, MAX_DOF};
 /// Marks a Jacobian entry of stage 0 whose column is a state (data, not a
 /// variable).
 const NOT_A_VARIABLE: usize = usize::MAX;
+
+/// Cost per unit of a state-bound slack `ξ` (a violation of one half-range
+/// of position or velocity) per node: larger than any multiplier of the
+/// bounds in these QPs, so the penalty is exact.
+const STATE_SLACK_PENALTY: f64 = 1e4;
 
 /// Result of one QP solve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,7 +88,7 @@ struct Layout {
 
 impl Layout {
     fn stage(&self) -> usize {
-        3 * self.dof + 6 + self.slacks
+        4 * self.dof + 6 + self.slacks
     }
     fn u(&self, k: usize, i: usize) -> usize {
         k * self.stage() + i
@@ -81,11 +99,15 @@ impl Layout {
     fn sigma(&self, k: usize, a: usize) -> usize {
         k * self.stage() + self.dof + 6 + a
     }
-    /// `q_k` for `k ∈ 1..=N`.
-    fn q(&self, k: usize, i: usize) -> usize {
+    /// State-bound slack `ξ_k` for `k ∈ 1..=M`.
+    fn xi(&self, k: usize, i: usize) -> usize {
         (k - 1) * self.stage() + self.dof + 6 + self.slacks + i
     }
-    /// `qd_k` for `k ∈ 1..=N`.
+    /// `q_k` for `k ∈ 1..=M`.
+    fn q(&self, k: usize, i: usize) -> usize {
+        self.xi(k, i) + self.dof
+    }
+    /// `qd_k` for `k ∈ 1..=M`.
     fn qd(&self, k: usize, i: usize) -> usize {
         self.q(k, i) + self.dof
     }
@@ -112,7 +134,10 @@ pub(crate) struct Problem {
     /// Time of the last in-place update and of the last Clarabel solve.
     last_times: (std::time::Duration, std::time::Duration),
     layout: Layout,
-    dt: f64,
+    /// Length of the first interval, s.
+    first_interval: f64,
+    /// Steps spanned by each interval, the weight of its stage cost.
+    stage_weight: Vec<f64>,
     solver: DefaultSolver<f64>,
     a_nz: Vec<f64>,
     b: Vec<f64>,
@@ -134,8 +159,10 @@ impl Problem {
     /// `jac` its values for the initial `A` (the fixed Jacobian in
     /// [`crate::Mode::Lti`]); every stage is linearised with `jac` about
     /// `y0` at rest until [`Problem::set_stage`] says otherwise.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         settings: &Settings,
+        grid: &TimeGrid,
         envelope: &Envelope,
         objective: &Objective,
         jac_rows: &[usize],
@@ -144,8 +171,8 @@ impl Problem {
         jac: &[f64],
     ) -> Result<Self, Error> {
         let n = envelope.dof();
-        let horizon = settings.horizon();
-        let dt = settings.dt();
+        let horizon = grid.intervals();
+        let stage_weight: Vec<f64> = (0..horizon).map(|k| grid.steps(k) as f64).collect();
         let layout = Layout {
             dof: n,
             horizon,
@@ -157,12 +184,21 @@ impl Problem {
         let mut p = Triplets::default();
         let mut lin = vec![0.0; layout.vars()];
         for k in 0..horizon {
+            let weight = stage_weight[k];
             for c in 0..6 {
-                p.push(layout.y(k, c), layout.y(k, c), 2.0 * objective.output[c]);
+                p.push(
+                    layout.y(k, c),
+                    layout.y(k, c),
+                    2.0 * weight * objective.output[c],
+                );
             }
             for i in 0..n {
                 let u = layout.u(k, i);
-                p.push(u, u, 2.0 * (objective.input[i] + objective.input_rate[i]));
+                p.push(
+                    u,
+                    u,
+                    2.0 * (weight * objective.input[i] + objective.input_rate[i]),
+                );
                 if k > 0 && objective.has_input_rate() {
                     let before = layout.u(k - 1, i);
                     p.push(before, before, 2.0 * objective.input_rate[i]);
@@ -180,12 +216,13 @@ impl Problem {
                 } else {
                     0.0
                 };
-                p.push(q, q, 2.0 * (objective.position[i] + tp));
-                p.push(qd, qd, 2.0 * (objective.velocity[i] + tv));
+                p.push(q, q, 2.0 * (weight * objective.position[i] + tp));
+                p.push(qd, qd, 2.0 * (weight * objective.velocity[i] + tv));
+                lin[layout.xi(k + 1, i)] = STATE_SLACK_PENALTY;
             }
             if let Some((_, rho)) = objective.tilt {
                 for a in 0..2 {
-                    lin[layout.sigma(k, a)] = rho;
+                    lin[layout.sigma(k, a)] = weight * rho;
                 }
             }
         }
@@ -194,8 +231,9 @@ impl Problem {
         // Constraints.
         let mut a = Triplets::default();
         let mut b = Vec::new();
-        let dt2 = 0.5 * dt * dt;
         for k in 0..horizon {
+            let dt = grid.duration(k);
+            let dt2 = 0.5 * dt * dt;
             for i in 0..n {
                 let row = layout.dynamics_row(k, i);
                 a.push(row, layout.q(k + 1, i), 1.0);
@@ -230,24 +268,36 @@ impl Problem {
         b.resize(b.len() + 6 * horizon, 0.0);
         let zero_rows = b.len();
 
-        let push_bounds = |a: &mut Triplets, b: &mut Vec<f64>, var: usize, lo: f64, hi: f64| {
-            a.push(b.len(), var, 1.0);
-            b.push(hi);
-            a.push(b.len(), var, -1.0);
-            b.push(-lo);
+        // `lo − scale·ξ ≤ var ≤ hi + scale·ξ`; no slack for `scale = 0`.
+        let push_bounds = |a: &mut Triplets,
+                           b: &mut Vec<f64>,
+                           var: usize,
+                           (lo, hi): (f64, f64),
+                           slack: Option<(usize, f64)>| {
+            for (sign, edge) in [(1.0, hi), (-1.0, -lo)] {
+                a.push(b.len(), var, sign);
+                if let Some((xi, scale)) = slack {
+                    a.push(b.len(), xi, -scale);
+                }
+                b.push(edge);
+            }
         };
         for k in 0..horizon {
             for i in 0..n {
                 let bounds = envelope.qp_bounds(i);
-                push_bounds(&mut a, &mut b, layout.u(k, i), bounds.qdd.0, bounds.qdd.1);
-                push_bounds(&mut a, &mut b, layout.q(k + 1, i), bounds.q.0, bounds.q.1);
+                let (sq, sqd, _) = envelope.half_ranges(i);
+                let xi = layout.xi(k + 1, i);
+                push_bounds(&mut a, &mut b, layout.u(k, i), bounds.qdd, None);
+                push_bounds(&mut a, &mut b, layout.q(k + 1, i), bounds.q, Some((xi, sq)));
                 push_bounds(
                     &mut a,
                     &mut b,
                     layout.qd(k + 1, i),
-                    bounds.qd.0,
-                    bounds.qd.1,
+                    bounds.qd,
+                    Some((xi, sqd)),
                 );
+                a.push(b.len(), xi, -1.0);
+                b.push(0.0);
             }
         }
         let tilt_row = b.len();
@@ -271,16 +321,23 @@ impl Problem {
 
         for i in 0..n {
             let bounds = envelope.qp_bounds(i);
-            let (q, qd) = (layout.q(horizon, i), layout.qd(horizon, i));
+            let sq = envelope.half_ranges(i).0;
+            let (q, qd, xi) = (
+                layout.q(horizon, i),
+                layout.qd(horizon, i),
+                layout.xi(horizon, i),
+            );
             for (sign, edge, accel) in [
                 (1.0, bounds.q.1, bounds.brake_up),
                 (-1.0, -bounds.q.0, bounds.brake_down),
             ] {
                 a.push(b.len(), q, sign);
+                a.push(b.len(), xi, -sq);
                 b.push(edge + 2.0 * accel);
                 a.push(b.len(), qd, -2.0);
                 b.push(0.0);
                 a.push(b.len(), q, sign);
+                a.push(b.len(), xi, -sq);
                 b.push(edge - 2.0 * accel);
             }
         }
@@ -327,7 +384,8 @@ impl Problem {
         let mut problem = Problem {
             last_times: Default::default(),
             layout,
-            dt,
+            first_interval: grid.duration(0),
+            stage_weight,
             solver,
             a_nz,
             b,
@@ -352,7 +410,7 @@ impl Problem {
     pub fn set_initial_state(&mut self, x0: &State) {
         for i in 0..self.layout.dof {
             let row = self.layout.dynamics_row(0, i);
-            let (q1, qd1) = integrator::step(x0.q()[i], x0.qd()[i], 0.0, self.dt);
+            let (q1, qd1) = integrator::step(x0.q()[i], x0.qd()[i], 0.0, self.first_interval);
             self.b[row] = q1;
             self.b[row + 1] = qd1;
         }
@@ -395,8 +453,9 @@ impl Problem {
 
     /// Sets the reference of stage `k`.
     pub fn set_reference(&mut self, k: usize, r: &[f64; 6]) {
+        let weight = self.stage_weight[k];
         for (c, &rc) in r.iter().enumerate() {
-            self.lin[self.layout.y(k, c)] = -2.0 * self.output_weights[c] * rc;
+            self.lin[self.layout.y(k, c)] = -2.0 * weight * self.output_weights[c] * rc;
         }
         if self.layout.slacks > 0 {
             for (a, &axis) in TILT_AXES.iter().enumerate() {
@@ -484,6 +543,12 @@ impl Problem {
         (x[self.layout.q(k, i)], x[self.layout.qd(k, i)])
     }
 
+    /// The solved state-bound slack `ξ_k` of DoF `i`, `k ∈ 1..=M`.
+    #[cfg(test)]
+    pub fn slack(&self, k: usize, i: usize) -> f64 {
+        self.solver.solution.x[self.layout.xi(k, i)]
+    }
+
     /// Clarabel's primal objective `½zᵀPz + qᵀz`.
     #[cfg(test)]
     pub fn objective_value(&self) -> f64 {
@@ -508,7 +573,7 @@ mod tests {
     const JAC: [f64; 3] = [1.0, -G, 1.0];
     const Y0: [f64; 6] = [0.0, 0.0, G, 0.0, 0.0, 0.0];
 
-    fn setup(horizon: usize, jac: &[f64]) -> (Settings, Envelope, Objective, Problem) {
+    fn setup(horizon: usize, jac: &[f64]) -> (TimeGrid, Envelope, Objective, Problem) {
         let limits = Limits {
             q_min: vec![-0.3, -0.35],
             q_max: vec![0.3, 0.35],
@@ -518,23 +583,29 @@ mod tests {
             qdd_max: vec![5.0, 3.0],
         };
         let settings = Settings::builder().horizon(horizon).build().unwrap();
+        let grid = TimeGrid::new(settings.blocks(), settings.dt());
         let envelope = Envelope::new(&limits, &["x", "theta"], settings.dt()).unwrap();
         let objective = Objective::new(&settings, &envelope);
-        let problem =
-            Problem::new(&settings, &envelope, &objective, &ROWS, &COLS, &Y0, jac).unwrap();
-        (settings, envelope, objective, problem)
+        let problem = Problem::new(
+            &settings, &grid, &envelope, &objective, &ROWS, &COLS, &Y0, jac,
+        )
+        .unwrap();
+        (grid, envelope, objective, problem)
     }
 
-    /// Solves from a moving state toward a strong sustained reference and
-    /// checks the solution against independent evaluations: exact
-    /// dynamics, the output linearisation, the cost of `Objective`
-    /// (Clarabel's `½zᵀPz + qᵀz` plus the dropped constants) and the
-    /// terminal cones. Tolerances are 1e-6, ten times the solver tolerance
-    /// scaled by the problem's magnitudes.
+    /// Solves from a moving state toward a strong sustained reference on
+    /// the growing grid (blocks of 1 to 4 steps) and checks the solution
+    /// against independent evaluations: exact dynamics over each interval,
+    /// the output linearisation, the cost of `Objective` (Clarabel's
+    /// `½zᵀPz + qᵀz` plus the dropped constants), the terminal cones and
+    /// zero state slacks (the hard bounds are feasible here). Tolerances are
+    /// 1e-6, ten times the solver tolerance scaled by the problem's
+    /// magnitudes.
     #[test]
     fn solution_satisfies_model_and_cost() {
-        let horizon = 30;
-        let (settings, envelope, objective, mut problem) = setup(horizon, &JAC);
+        let (grid, envelope, objective, mut problem) = setup(30, &JAC);
+        let horizon = grid.intervals();
+        assert_eq!(horizon, 13); // 4 × 1, 4 × 2, 4 × 4, 2
         let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
         let u_prev = [1.0, -0.5];
         let mut refs = vec![[1.5, 0.0, G, 0.0, 0.2, 0.0]; horizon];
@@ -551,7 +622,7 @@ mod tests {
         assert!(iterations > 0);
         let mut traj = Trajectory::new(2, horizon);
         problem.read_inputs(&mut traj);
-        traj.rollout(&x0, settings.dt());
+        traj.rollout(&x0, &grid);
         let mut outputs = vec![[0.0; 6]; horizon];
         for (k, out) in outputs.iter_mut().enumerate() {
             for i in 0..2 {
@@ -559,6 +630,7 @@ mod tests {
                 assert!(
                     (q - traj.q(k + 1)[i]).abs() < 1e-6 && (qd - traj.qd(k + 1)[i]).abs() < 1e-6
                 );
+                assert!(problem.slack(k + 1, i).abs() < 1e-6);
             }
             *out = problem.output(k);
             let f_x = traj.qdd(k)[0] - G * traj.q(k)[1];
@@ -568,17 +640,19 @@ mod tests {
         }
         let constant: f64 = refs
             .iter()
-            .map(|r| {
-                (0..6)
-                    .map(|c| objective.output[c] * r[c] * r[c])
-                    .sum::<f64>()
+            .enumerate()
+            .map(|(k, r)| {
+                grid.steps(k) as f64
+                    * (0..6)
+                        .map(|c| objective.output[c] * r[c] * r[c])
+                        .sum::<f64>()
             })
             .sum::<f64>()
             + (0..2)
                 .map(|i| objective.input_rate[i] * u_prev[i] * u_prev[i])
                 .sum::<f64>();
         let qp = problem.objective_value() + constant;
-        let direct = objective.evaluate(&traj, &outputs, &refs, &u_prev);
+        let direct = objective.evaluate(&traj, &grid, &outputs, &refs, &u_prev);
         assert!(
             (qp - direct).abs() < 1e-6 * direct.max(1.0),
             "{qp} vs {direct}"
@@ -591,18 +665,57 @@ mod tests {
         }
     }
 
+    /// From a state the hard bounds cannot hold (x at 0.29 m moving out at
+    /// 0.5 m/s: braking at 5 m/s² needs 0.025 m, the QP bound is 0.2999 m)
+    /// the QP still solves, brakes x at full deceleration and pays slack
+    /// only where it must: at node 1 the position bound is exceeded by
+    /// exactly what full braking cannot avoid (checked against the exact
+    /// step), and no slack appears on θ, whose bounds hold.
+    #[test]
+    fn unreachable_bounds_cost_slack_not_infeasibility() {
+        let (grid, envelope, _, mut problem) = setup(10, &JAC);
+        let x0 = State::new(&[0.29, 0.0], &[0.5, 0.0]).unwrap();
+        problem.set_initial_state(&x0);
+        let rest = Trajectory::new(2, grid.intervals());
+        for k in 0..grid.intervals() {
+            problem.set_reference(k, &Y0);
+            problem.set_stage(k, &Y0, &JAC, &rest, &x0);
+        }
+        assert_eq!(problem.solve(true).0, QpOutcome::Solved);
+        let mut traj = Trajectory::new(2, grid.intervals());
+        problem.read_inputs(&mut traj);
+        let bounds = envelope.qp_bounds(0);
+        assert!(
+            (traj.qdd(0)[0] - bounds.qdd.0).abs() < 1e-5,
+            "{}",
+            traj.qdd(0)[0]
+        );
+        let (q1, _) = integrator::step(0.29, 0.5, bounds.qdd.0, grid.duration(0));
+        let (sq, _, _) = envelope.half_ranges(0);
+        let excess = (q1 - bounds.q.1) / sq;
+        assert!(excess > 0.0);
+        assert!(
+            (problem.slack(1, 0) - excess).abs() < 1e-5,
+            "{} vs {excess}",
+            problem.slack(1, 0)
+        );
+        for k in 1..=grid.intervals() {
+            assert!(problem.slack(k, 1).abs() < 1e-6);
+        }
+    }
+
     /// Updating the data in place (after a first solve) gives the same
     /// solution as a QP built with that Jacobian from the start: the
     /// pattern is fixed and nothing is dropped.
     #[test]
     fn in_place_update_matches_fresh_build() {
-        let horizon = 10;
-        let (_, _, _, mut updated) = setup(horizon, &JAC);
+        let (grid, _, _, mut updated) = setup(10, &JAC);
+        let horizon = grid.intervals();
         let rest = Trajectory::new(2, horizon);
         let x0 = State::new(&[0.0, 0.1], &[0.2, 0.0]).unwrap();
         let jac = [1.0, -9.0, 0.8];
         let r = [0.8, 0.0, G, 0.0, 0.0, 0.0];
-        let mut fresh = setup(horizon, &jac).3;
+        let mut fresh = setup(10, &jac).3;
         updated.solve(true);
         for p in [&mut updated, &mut fresh] {
             p.set_initial_state(&x0);

@@ -3,6 +3,7 @@
 use std::time::Duration;
 
 use crate::error::Error;
+use crate::grid::Blocking;
 
 /// How the MPC treats the nonlinear chain.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -122,6 +123,8 @@ impl Weights {
 pub struct Settings {
     horizon: usize,
     dt: f64,
+    blocking: Blocking,
+    blocks: Vec<usize>,
     mode: Mode,
     weights: Weights,
     tilt_rate_limit: Option<f64>,
@@ -154,6 +157,14 @@ impl Settings {
     /// Step `dt` of the prediction and of the control loop, in s.
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+    /// How the horizon's steps are grouped into QP intervals.
+    pub fn blocking(&self) -> &Blocking {
+        &self.blocking
+    }
+    /// The QP intervals' lengths in steps (they sum to `N`).
+    pub fn blocks(&self) -> &[usize] {
+        &self.blocks
     }
     /// How the chain is linearised.
     pub fn mode(&self) -> Mode {
@@ -213,6 +224,8 @@ impl Default for SettingsBuilder {
             inner: Settings {
                 horizon: 40,
                 dt: 0.05,
+                blocking: Blocking::Growing,
+                blocks: Vec::new(),
                 mode: Mode::Rti,
                 weights: Weights::default(),
                 tilt_rate_limit: Some(3f64.to_radians()),
@@ -237,6 +250,12 @@ impl SettingsBuilder {
     /// Step `dt` in s, `(0, 1]`. Default `0.05`.
     pub fn dt(mut self, dt: f64) -> Self {
         self.inner.dt = dt;
+        self
+    }
+    /// Grouping of the horizon's steps into QP intervals. Default
+    /// [`Blocking::Growing`].
+    pub fn blocking(mut self, blocking: Blocking) -> Self {
+        self.inner.blocking = blocking;
         self
     }
     /// Mode. Default [`Mode::Rti`].
@@ -298,7 +317,7 @@ impl SettingsBuilder {
 
     /// Validates and returns the settings.
     pub fn build(self) -> Result<Settings, Error> {
-        let s = self.inner;
+        let mut s = self.inner;
         if !(1..=1000).contains(&s.horizon) {
             return Err(Error::InvalidSetting {
                 field: "horizon",
@@ -313,6 +332,7 @@ impl SettingsBuilder {
                 reason: "must be in (0, 1] s",
             });
         }
+        s.blocks = s.blocking.blocks(s.horizon)?;
         s.weights.validate()?;
         if let Some(limit) = s.tilt_rate_limit {
             positive("tilt_rate_limit", limit)?;

@@ -130,8 +130,9 @@ fn deadline_and_iteration_limit() {
 }
 
 /// A state that cannot stop inside the limits (0.27 m at 0.5 m/s needs
-/// 0.025 m at 5 m/s²) makes the QP infeasible: full braking. A wrong-sized
-/// state gets zero acceleration.
+/// 0.025 m at 5 m/s²): the QP, whose state bounds are soft, still solves,
+/// but no command from there passes the exact safety check, so the MPC
+/// brakes fully. A wrong-sized state gets zero acceleration.
 #[test]
 fn unsafe_and_wrong_sized_states() {
     let mut m = mpc(Settings::default());
@@ -144,7 +145,7 @@ fn unsafe_and_wrong_sized_states() {
     assert_eq!(
         cmd.status(),
         Status::Fallback {
-            reason: FallbackReason::SolverFailed(QpFailure::Infeasible),
+            reason: FallbackReason::UnsafeCommand,
             action: FallbackAction::Brake
         }
     );

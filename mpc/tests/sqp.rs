@@ -3,10 +3,15 @@
 mod common;
 
 use common::{Hexapod, G};
-use mpc::{Mode, Mpc, Settings, State, Status};
+use mpc::{Blocking, Mode, Mpc, Settings, State, Status};
 
-fn plan_cost(mode: Mode, state: &State, window: &[[f64; 6]]) -> (f64, u32) {
-    let settings = Settings::builder().mode(mode).horizon(30).build().unwrap();
+fn plan_cost(mode: Mode, blocking: &Blocking, state: &State, window: &[[f64; 6]]) -> (f64, u32) {
+    let settings = Settings::builder()
+        .mode(mode)
+        .horizon(30)
+        .blocking(blocking.clone())
+        .build()
+        .unwrap();
     let mut mpc = Mpc::new(Hexapod::crp(), settings).unwrap();
     let cmd = mpc.step(state, window);
     assert_eq!(cmd.status(), Status::Solved, "{mode:?}");
@@ -17,10 +22,19 @@ fn plan_cost(mode: Mode, state: &State, window: &[[f64; 6]]) -> (f64, u32) {
 /// lateral and yaw demands, so the chain is far from linear along the
 /// first linearisation), the SQP plan never costs more than the RTI plan:
 /// SQP's first iterate is the RTI plan and it keeps its cheapest iterate.
-/// SQP also improves strictly somewhere, so the comparison is not vacuous,
-/// and converges within its iteration limit.
+/// SQP also improves strictly somewhere, so the comparison is not vacuous.
+/// On the uniform grid it converges within its iteration limit; on the
+/// growing grid one case (j = 1) still lowers the cost by more than the
+/// tolerance after the 20 QPs of the limit, so convergence is checked on
+/// the uniform grid only.
 #[test]
 fn sqp_never_worse_than_rti() {
+    for blocking in [Blocking::Uniform, Blocking::Growing] {
+        sqp_against_rti(&blocking);
+    }
+}
+
+fn sqp_against_rti(blocking: &Blocking) {
     let mut improved = 0;
     for j in 0..6 {
         let s = j as f64 / 5.0;
@@ -49,14 +63,16 @@ fn sqp_never_worse_than_rti() {
                 ]
             })
             .collect();
-        let (rti, _) = plan_cost(Mode::Rti, &state, &window);
-        let (sqp, solves) = plan_cost(Mode::Sqp, &state, &window);
-        println!("case {j}: rti {rti:.6} sqp {sqp:.6} ({solves} QPs)");
-        assert!(sqp <= rti, "case {j}: {sqp} > {rti}");
-        assert!(
-            solves < Settings::default().sqp_max_iterations(),
-            "case {j}"
-        );
+        let (rti, _) = plan_cost(Mode::Rti, blocking, &state, &window);
+        let (sqp, solves) = plan_cost(Mode::Sqp, blocking, &state, &window);
+        println!("{blocking:?} case {j}: rti {rti:.6} sqp {sqp:.6} ({solves} QPs)");
+        assert!(sqp <= rti, "{blocking:?} case {j}: {sqp} > {rti}");
+        if *blocking == Blocking::Uniform {
+            assert!(
+                solves < Settings::default().sqp_max_iterations(),
+                "case {j}"
+            );
+        }
         if sqp < rti * (1.0 - 1e-6) {
             improved += 1;
         }

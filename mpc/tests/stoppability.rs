@@ -51,7 +51,7 @@ fn plans_end_stoppable() {
             cmd.status()
         );
         let plan = mpc.plan();
-        let n = plan.horizon();
+        let n = plan.intervals();
         for i in 0..6 {
             for k in 0..=n {
                 assert!(plan.q(k)[i] >= lim.q_min[i] && plan.q(k)[i] <= lim.q_max[i]);

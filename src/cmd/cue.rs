@@ -25,6 +25,12 @@ pub fn settings(args: &ControllerArgs) -> Result<SettingsBuilder, CliError> {
     if let Some(n) = args.horizon {
         b = b.horizon(n);
     }
+    if let Some(blocking) = &args.blocking {
+        b = b.blocking(blocking.clone());
+    }
+    if let Some(tol) = args.solver_tolerance {
+        b = b.solver_tolerance(tol);
+    }
     b.clone()
         .build()
         .map_err(|e| CliError::Input(e.to_string()))?;

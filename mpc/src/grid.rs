@@ -1,0 +1,204 @@
+//! The time grid of the QP: the horizon's `N` steps of `dt` grouped into
+//! intervals (move blocking), each an exact double-integrator step of its
+//! own length with one input held over it.
+
+use crate::error::Error;
+
+/// How the `N` steps of the horizon are grouped into QP intervals.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Blocking {
+    /// One interval per step: `N` intervals of `dt`.
+    Uniform,
+    /// Four intervals of 1 step, then four of 2, four of 4, four of 8 and so
+    /// on, the last one cut to end at `N`: 14 intervals for `N = 40`, 18 for
+    /// `N = 80`. Fine where the plan is applied, coarse in the far preview.
+    #[default]
+    Growing,
+    /// Interval lengths in steps, each `≥ 1`, summing to `N`.
+    Custom(Vec<usize>),
+}
+
+impl Blocking {
+    /// Interval lengths in steps for a horizon of `horizon` steps.
+    pub fn blocks(&self, horizon: usize) -> Result<Vec<usize>, Error> {
+        let blocks = match self {
+            Blocking::Uniform => vec![1; horizon],
+            Blocking::Growing => growing(horizon),
+            Blocking::Custom(blocks) => blocks.clone(),
+        };
+        if let Some(&zero) = blocks.iter().find(|&&b| b == 0) {
+            return Err(Error::InvalidSetting {
+                field: "blocking",
+                value: zero as f64,
+                reason: "every block must be at least one step",
+            });
+        }
+        let sum: usize = blocks.iter().sum();
+        if sum != horizon {
+            return Err(Error::InvalidSetting {
+                field: "blocking",
+                value: sum as f64,
+                reason: "the blocks must sum to the horizon N",
+            });
+        }
+        Ok(blocks)
+    }
+}
+
+/// Parses `uniform`, `growing` or comma-separated block lengths
+/// (`1,1,2,4`).
+///
+/// ```
+/// use mpc::Blocking;
+/// assert_eq!("growing".parse::<Blocking>(), Ok(Blocking::Growing));
+/// assert_eq!("1,2, 3".parse::<Blocking>(), Ok(Blocking::Custom(vec![1, 2, 3])));
+/// assert!("1,x".parse::<Blocking>().is_err());
+/// ```
+impl std::str::FromStr for Blocking {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "uniform" => Ok(Blocking::Uniform),
+            "growing" => Ok(Blocking::Growing),
+            _ => s
+                .split(',')
+                .map(|b| b.trim().parse::<usize>())
+                .collect::<Result<Vec<_>, _>>()
+                .map(Blocking::Custom)
+                .map_err(|_| {
+                    format!(
+                        "invalid blocking {s:?}: expected uniform, growing or block lengths like 1,1,2,4"
+                    )
+                }),
+        }
+    }
+}
+
+fn growing(horizon: usize) -> Vec<usize> {
+    let mut blocks = Vec::new();
+    let (mut size, mut left) = (1, horizon);
+    while left > 0 {
+        for _ in 0..4 {
+            let b = size.min(left);
+            if b == 0 {
+                break;
+            }
+            blocks.push(b);
+            left -= b;
+        }
+        size *= 2;
+    }
+    blocks
+}
+
+/// Node times of the QP in steps, and the map that shifts a plan by one
+/// step; built once.
+#[derive(Clone, Debug)]
+pub(crate) struct TimeGrid {
+    dt: f64,
+    /// `start[k]`: step of node `k`, `k ∈ 0..=M`; `start[M] = N`.
+    start: Vec<usize>,
+    /// `shift_source[k]`: the interval that holds step `start[k] + 1`
+    /// (the last interval beyond the end).
+    shift_source: Vec<usize>,
+}
+
+impl TimeGrid {
+    /// The grid of `blocks` (validated lengths in steps) of step `dt`.
+    pub fn new(blocks: &[usize], dt: f64) -> Self {
+        let mut start = Vec::with_capacity(blocks.len() + 1);
+        start.push(0);
+        for b in blocks {
+            start.push(start.last().unwrap() + b);
+        }
+        let m = blocks.len();
+        let shift_source = (0..m)
+            .map(|k| {
+                let step = start[k] + 1;
+                (k..m).find(|&j| start[j + 1] > step).unwrap_or(m - 1)
+            })
+            .collect();
+        TimeGrid {
+            dt,
+            start,
+            shift_source,
+        }
+    }
+
+    /// Number of intervals `M`.
+    pub fn intervals(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Step index of node `k ∈ 0..=M`.
+    pub fn step_of(&self, k: usize) -> usize {
+        self.start[k]
+    }
+
+    /// Length of interval `k` in steps, the weight of its stage cost.
+    pub fn steps(&self, k: usize) -> usize {
+        self.start[k + 1] - self.start[k]
+    }
+
+    /// Length of interval `k` in s.
+    pub fn duration(&self, k: usize) -> f64 {
+        self.steps(k) as f64 * self.dt
+    }
+
+    /// The interval whose input is applied at node `k` after a shift by one
+    /// step; `≥ k`, so the shift can run in place in increasing `k`.
+    pub fn shift_source(&self, k: usize) -> usize {
+        self.shift_source[k]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn growing_blocks_cover_the_horizon() {
+        assert_eq!(
+            Blocking::Growing.blocks(40).unwrap(),
+            [1, 1, 1, 1, 2, 2, 2, 2, 4, 4, 4, 4, 8, 4]
+        );
+        assert_eq!(Blocking::Growing.blocks(80).unwrap().len(), 18);
+        assert_eq!(Blocking::Growing.blocks(3).unwrap(), [1, 1, 1]);
+        for n in 1..200 {
+            assert_eq!(
+                Blocking::Growing.blocks(n).unwrap().iter().sum::<usize>(),
+                n
+            );
+        }
+        assert_eq!(Blocking::Uniform.blocks(5).unwrap(), [1; 5]);
+    }
+
+    #[test]
+    fn bad_blocks_are_rejected() {
+        assert!(Blocking::Custom(vec![1, 0, 3]).blocks(4).is_err());
+        assert!(Blocking::Custom(vec![1, 2]).blocks(4).is_err());
+        assert!(Blocking::Custom(vec![1, 3]).blocks(4).is_ok());
+    }
+
+    /// The shift source of node `k` is the interval containing step
+    /// `start[k] + 1`, checked against a direct search over steps.
+    #[test]
+    fn shift_source_holds_the_next_step() {
+        let blocks = [1, 2, 3, 1, 4];
+        let grid = TimeGrid::new(&blocks, 0.05);
+        let mut owner = Vec::new();
+        for (j, &b) in blocks.iter().enumerate() {
+            owner.extend(std::iter::repeat_n(j, b));
+        }
+        for k in 0..grid.intervals() {
+            let step = grid.step_of(k) + 1;
+            let expected = owner.get(step).copied().unwrap_or(blocks.len() - 1);
+            assert_eq!(grid.shift_source(k), expected, "node {k}");
+            assert!(grid.shift_source(k) >= k);
+        }
+        assert_eq!(grid.step_of(grid.intervals()), 11);
+        assert!((grid.duration(4) - 0.2).abs() < 1e-15);
+    }
+}
