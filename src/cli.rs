@@ -164,6 +164,13 @@ pub struct BenchArgs {
     /// Skip the MPC timings (about two minutes).
     #[arg(long)]
     pub skip_mpc: bool,
+    /// Time the MPC only on this preset (default: every preset).
+    #[arg(long, value_parser = parse_preset)]
+    pub preset: Option<Preset>,
+    /// QP grids to time the MPC on (repeatable): uniform, growing or block
+    /// lengths like 1,1,2,4 (summing to each N). Default: growing.
+    #[arg(long)]
+    pub blocking: Vec<mpc::Blocking>,
 }
 
 /// Arguments of `cuegen paper`.

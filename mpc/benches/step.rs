@@ -1,15 +1,16 @@
-//! Time of one `Mpc::step` (RTI, dt = 0.05 s) for N ∈ {20, 40, 80}, in
-//! closed loop on a lateral sine with a longitudinal offset, for the
-//! hand-written test hexapod (dense finite-difference Jacobian, 37 output
-//! evaluations per stage) and for the generated hexapod (analytic sparse
-//! Jacobian). Run: `cargo bench -p cuegen-mpc --bench step`.
+//! Time of one `Mpc::step` (RTI, dt = 0.05 s) for N ∈ {20, 40, 80} on the
+//! growing grid and N = 40 on the uniform one, in closed loop on a lateral
+//! sine with a longitudinal offset, for the hand-written test hexapod
+//! (dense finite-difference Jacobian, 37 output evaluations per stage) and
+//! for the generated hexapod and Sapphire Space (analytic sparse
+//! Jacobians). Run: `cargo bench -p cuegen-mpc --bench step`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use kinematics_gen::{Preset, Variant};
-use mpc::{Chain, GeneratedChain, Mpc, Settings, State};
+use mpc::{Blocking, Chain, GeneratedChain, Mpc, Settings, State};
 
 const DT: f64 = 0.05;
 
@@ -29,13 +30,24 @@ fn window() -> Vec<[f64; 6]> {
 fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
     let refs = window();
     let mut group = c.benchmark_group(format!("step/{name}"));
-    for horizon in [20, 40, 80] {
-        let settings = Settings::builder().horizon(horizon).dt(DT).build().unwrap();
+    for (horizon, blocking) in [
+        (20, Blocking::Growing),
+        (40, Blocking::Growing),
+        (80, Blocking::Growing),
+        (40, Blocking::Uniform),
+    ] {
+        let label = format!("{horizon}/{blocking:?}");
+        let settings = Settings::builder()
+            .horizon(horizon)
+            .dt(DT)
+            .blocking(blocking)
+            .build()
+            .unwrap();
         let mut mpc = Mpc::new(chain(), settings).unwrap();
         let n = mpc.chain().dof();
         let mut state = State::neutral(n).unwrap();
         let mut k = 0;
-        group.bench_function(BenchmarkId::from_parameter(horizon), |b| {
+        group.bench_function(BenchmarkId::from_parameter(label), |b| {
             b.iter(|| {
                 let cmd = mpc.step(&state, &refs[k % 1000..]);
                 state = common::advance(&state, cmd.qdd(), DT);
@@ -50,6 +62,9 @@ fn steps(c: &mut Criterion) {
     bench_chain(c, "test_hexapod", common::Hexapod::crp);
     bench_chain(c, "generated_hexapod", || {
         GeneratedChain::new(Preset::Hexapod, Variant::Exact)
+    });
+    bench_chain(c, "generated_sapphire_space", || {
+        GeneratedChain::new(Preset::SapphireSpace, Variant::Exact)
     });
 }
 

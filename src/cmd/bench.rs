@@ -36,6 +36,8 @@ struct EvalRow {
 struct MpcRow {
     chain: String,
     horizon: usize,
+    blocking: String,
+    intervals: usize,
     steps: usize,
     step_us_p50: f64,
     step_us_p99: f64,
@@ -48,6 +50,10 @@ struct MpcRow {
     solve_us_p99: f64,
     solve_us_max: f64,
     iterations_mean: f64,
+    /// RMS over x, y, z of the specific-force RMSE at the CRP, m/s².
+    f_rmse: f64,
+    /// RMS over x, y, z of the body-rate RMSE, rad/s.
+    omega_rmse: f64,
 }
 
 #[derive(Serialize)]
@@ -60,14 +66,16 @@ struct BenchJson {
 const HORIZONS: [usize; 3] = [20, 40, 80];
 
 /// Times the RTI MPC in closed loop on the urban scenario: whole step and
-/// its phases, µs, per step.
-fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
+/// its phases, µs, per step, and the tracking it reaches.
+fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result<MpcRow, CliError> {
     use mpc::{Chain, Mpc, Scenario, Settings, State};
     let chain = mpc::GeneratedChain::new(preset, Variant::Exact);
     let settings = Settings::builder()
         .horizon(horizon)
+        .blocking(blocking.clone())
         .build()
-        .map_err(|e| CliError::Runtime(e.to_string()))?;
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let intervals = settings.blocks().len();
     let dt = settings.dt();
     let reference = Scenario::Urban
         .reference(dt)
@@ -80,6 +88,7 @@ fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
     let (mut step, mut lin, mut upd, mut sol) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut iterations = 0u64;
     let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+    let mut squared = [0.0; 6];
     for k in 0..rows.len() {
         let t = Instant::now();
         let cmd = mpc.step(&state, &rows[k..]);
@@ -89,6 +98,11 @@ fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
         upd.push(times.qp_update.as_secs_f64() * 1e6);
         sol.push(times.solve.as_secs_f64() * 1e6);
         iterations += u64::from(cmd.solver_iterations());
+        let mut y = [0.0; 6];
+        chain.eval(state.q(), state.qd(), cmd.qdd(), &mut y);
+        for c in 0..6 {
+            squared[c] += (y[c] - rows[k][c]).powi(2);
+        }
         for i in 0..n {
             (q[i], qd[i]) = mpc::integrate(state.q()[i], state.qd()[i], cmd.qdd()[i], dt);
         }
@@ -100,9 +114,14 @@ fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
     let (l50, l99) = median_p99(&mut lin);
     let (u50, u99) = median_p99(&mut upd);
     let (q50, q99) = median_p99(&mut sol);
+    let rms = |c: std::ops::Range<usize>| {
+        (squared[c].iter().sum::<f64>() / (3 * rows.len()) as f64).sqrt()
+    };
     Ok(MpcRow {
         chain: preset.name().to_owned(),
         horizon,
+        blocking: blocking_name(blocking),
+        intervals,
         steps: rows.len(),
         step_us_p50: s50,
         step_us_p99: s99,
@@ -115,7 +134,19 @@ fn bench_mpc(preset: Preset, horizon: usize) -> Result<MpcRow, CliError> {
         solve_us_p99: q99,
         solve_us_max: solve_max,
         iterations_mean: iterations as f64 / rows.len() as f64,
+        f_rmse: rms(0..3),
+        omega_rmse: rms(3..6),
     })
+}
+
+/// `uniform`, `growing` or the block lengths joined by commas.
+fn blocking_name(blocking: &mpc::Blocking) -> String {
+    match blocking {
+        mpc::Blocking::Uniform => "uniform".into(),
+        mpc::Blocking::Growing => "growing".into(),
+        mpc::Blocking::Custom(b) => b.iter().map(usize::to_string).collect::<Vec<_>>().join(","),
+        _ => format!("{blocking:?}"),
+    }
 }
 
 /// Median and 99th percentile of `samples` (sorted in place).
@@ -204,16 +235,25 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
     }
     let mut mpc_rows = Vec::new();
     if !args.skip_mpc {
-        let bar = ProgressBar::new((Preset::ALL.len() * HORIZONS.len()) as u64).with_style(
-            ProgressStyle::with_template("MPC {msg:24} [{bar:30}] {pos}/{len} {eta}")
+        let presets = args.preset.map_or(Preset::ALL.to_vec(), |p| vec![p]);
+        let blockings = if args.blocking.is_empty() {
+            vec![mpc::Blocking::Growing]
+        } else {
+            args.blocking.clone()
+        };
+        let runs = presets.len() * HORIZONS.len() * blockings.len();
+        let bar = ProgressBar::new(runs as u64).with_style(
+            ProgressStyle::with_template("MPC {msg:32} [{bar:30}] {pos}/{len} {eta}")
                 .expect("valid template")
                 .progress_chars("=> "),
         );
-        for p in Preset::ALL {
+        for &p in &presets {
             for n in HORIZONS {
-                bar.set_message(format!("{p} N={n}"));
-                mpc_rows.push(bench_mpc(p, n)?);
-                bar.inc(1);
+                for blocking in &blockings {
+                    bar.set_message(format!("{p} N={n} {}", blocking_name(blocking)));
+                    mpc_rows.push(bench_mpc(p, n, blocking)?);
+                    bar.inc(1);
+                }
             }
         }
         bar.finish_and_clear();
@@ -271,16 +311,28 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
         let _ = writeln!(out, "\nRTI MPC in closed loop on the urban scenario, µs per step (median / p99), dt = 0.05 s");
         let _ = writeln!(
             out,
-            "{:<16} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6}",
-            "chain", "N", "step", "max", "linearise", "QP update", "Clarabel solve", "iters"
+            "{:<16} {:>4} {:<9} {:>3} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6} {:>7} {:>7}",
+            "chain",
+            "N",
+            "grid",
+            "M",
+            "step",
+            "max",
+            "linearise",
+            "QP update",
+            "Clarabel solve",
+            "iters",
+            "f rmse",
+            "ω rmse"
         );
         for r in &mpc_rows {
             let _ = writeln!(
                 out,
-                "{:<16} {:>4} {:>8.0} / {:>7.0} {:>9.0} {:>7.0} / {:>6.0} {:>7.0} / {:>6.0} {:>8.0} / {:>7.0} {:>6.1}",
-                r.chain, r.horizon, r.step_us_p50, r.step_us_p99, r.step_us_max, r.linearise_us_p50,
-                r.linearise_us_p99, r.update_us_p50, r.update_us_p99, r.solve_us_p50, r.solve_us_p99,
-                r.iterations_mean
+                "{:<16} {:>4} {:<9} {:>3} {:>8.0} / {:>7.0} {:>9.0} {:>7.0} / {:>6.0} {:>7.0} / {:>6.0} {:>8.0} / {:>7.0} {:>6.1} {:>7.3} {:>7.4}",
+                r.chain, r.horizon, r.blocking, r.intervals, r.step_us_p50, r.step_us_p99,
+                r.step_us_max, r.linearise_us_p50, r.linearise_us_p99, r.update_us_p50,
+                r.update_us_p99, r.solve_us_p50, r.solve_us_p99, r.iterations_mean, r.f_rmse,
+                r.omega_rmse
             );
         }
     }
