@@ -167,8 +167,8 @@ pub struct BenchArgs {
     /// Time the MPC only on this preset (default: every preset).
     #[arg(long, value_parser = parse_preset)]
     pub preset: Option<Preset>,
-    /// QP grids to time the MPC on (repeatable): uniform, growing or block
-    /// lengths like 1,1,2,4 (summing to each N). Default: growing.
+    /// QP grids to time the MPC on (repeatable): uniform, growing, growing:R
+    /// or block lengths like 1,1,2,4 (summing to each N). Default: growing.
     #[arg(long)]
     pub blocking: Vec<mpc::Blocking>,
 }
@@ -215,8 +215,9 @@ pub struct ControllerArgs {
     /// MPC horizon in steps (default: the MPC default).
     #[arg(long)]
     pub horizon: Option<usize>,
-    /// QP intervals: uniform (one per step), growing (the default: 1, 1, 1,
-    /// 1, 2, 2, 2, 2, 4, … steps) or block lengths in steps like 1,1,2,4.
+    /// QP intervals: uniform (one per step), growing (the default: 1, 1, 2,
+    /// 2, 4, 4, … steps), growing:R (each length R times) or block lengths
+    /// in steps like 1,1,2,4.
     #[arg(long)]
     pub blocking: Option<mpc::Blocking>,
     /// Clarabel tolerance (default: the MPC default).

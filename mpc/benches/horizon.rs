@@ -24,7 +24,7 @@ fn main() {
     let cases = [(0.05, 20), (0.05, 40), (0.05, 60), (0.1, 20), (0.02, 100)];
     for ((dt, n), blocking) in cases
         .into_iter()
-        .flat_map(|c| [(c, Blocking::Uniform), (c, Blocking::Growing)])
+        .flat_map(|c| [(c, Blocking::Uniform), (c, Blocking::default())])
     {
         let settings = Settings::builder()
             .dt(dt)

@@ -31,9 +31,9 @@ fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
     let refs = window();
     let mut group = c.benchmark_group(format!("step/{name}"));
     for (horizon, blocking) in [
-        (20, Blocking::Growing),
-        (40, Blocking::Growing),
-        (80, Blocking::Growing),
+        (20, Blocking::default()),
+        (40, Blocking::default()),
+        (80, Blocking::default()),
         (40, Blocking::Uniform),
     ] {
         let label = format!("{horizon}/{blocking:?}");

@@ -5,18 +5,24 @@
 use crate::error::Error;
 
 /// How the `N` steps of the horizon are grouped into QP intervals.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Blocking {
     /// One interval per step: `N` intervals of `dt`.
     Uniform,
-    /// Four intervals of 1 step, then four of 2, four of 4, four of 8 and so
-    /// on, the last one cut to end at `N`: 14 intervals for `N = 40`, 18 for
-    /// `N = 80`. Fine where the plan is applied, coarse in the far preview.
-    #[default]
-    Growing,
+    /// `r` intervals of 1 step, then `r` of 2, `r` of 4 and so on, the last
+    /// one cut to end at `N`: fine where the plan is applied, coarse in the
+    /// far preview. With `r = 2` (the default) `N = 20, 40, 80` take 7, 9
+    /// and 11 intervals; with `r = 4`, 10, 14 and 18.
+    Growing(usize),
     /// Interval lengths in steps, each `≥ 1`, summing to `N`.
     Custom(Vec<usize>),
+}
+
+impl Default for Blocking {
+    fn default() -> Self {
+        Blocking::Growing(2)
+    }
 }
 
 impl Blocking {
@@ -24,7 +30,14 @@ impl Blocking {
     pub fn blocks(&self, horizon: usize) -> Result<Vec<usize>, Error> {
         let blocks = match self {
             Blocking::Uniform => vec![1; horizon],
-            Blocking::Growing => growing(horizon),
+            Blocking::Growing(0) => {
+                return Err(Error::InvalidSetting {
+                    field: "blocking",
+                    value: 0.0,
+                    reason: "a growing grid repeats each length at least once",
+                })
+            }
+            Blocking::Growing(repeat) => growing(horizon, *repeat),
             Blocking::Custom(blocks) => blocks.clone(),
         };
         if let Some(&zero) = blocks.iter().find(|&&b| b == 0) {
@@ -46,41 +59,63 @@ impl Blocking {
     }
 }
 
-/// Parses `uniform`, `growing` or comma-separated block lengths
-/// (`1,1,2,4`).
+/// Parses `uniform`, `growing` (`r = 2`), `growing:R` or comma-separated
+/// block lengths (`1,1,2,4`); [`std::fmt::Display`] writes the same forms.
 ///
 /// ```
 /// use mpc::Blocking;
-/// assert_eq!("growing".parse::<Blocking>(), Ok(Blocking::Growing));
+/// assert_eq!("growing".parse::<Blocking>(), Ok(Blocking::Growing(2)));
+/// assert_eq!("growing:4".parse::<Blocking>(), Ok(Blocking::Growing(4)));
 /// assert_eq!("1,2, 3".parse::<Blocking>(), Ok(Blocking::Custom(vec![1, 2, 3])));
 /// assert!("1,x".parse::<Blocking>().is_err());
+/// assert_eq!(Blocking::Growing(4).to_string(), "growing:4");
 /// ```
 impl std::str::FromStr for Blocking {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
+        let invalid = || {
+            format!(
+                "invalid blocking {s:?}: expected uniform, growing, growing:R or block lengths like 1,1,2,4"
+            )
+        };
         match s {
             "uniform" => Ok(Blocking::Uniform),
-            "growing" => Ok(Blocking::Growing),
+            "growing" => Ok(Blocking::default()),
+            _ if s.starts_with("growing:") => s["growing:".len()..]
+                .parse()
+                .map(Blocking::Growing)
+                .map_err(|_| invalid()),
             _ => s
                 .split(',')
                 .map(|b| b.trim().parse::<usize>())
                 .collect::<Result<Vec<_>, _>>()
                 .map(Blocking::Custom)
-                .map_err(|_| {
-                    format!(
-                        "invalid blocking {s:?}: expected uniform, growing or block lengths like 1,1,2,4"
-                    )
-                }),
+                .map_err(|_| invalid()),
         }
     }
 }
 
-fn growing(horizon: usize) -> Vec<usize> {
+impl std::fmt::Display for Blocking {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Blocking::Uniform => f.write_str("uniform"),
+            Blocking::Growing(repeat) => write!(f, "growing:{repeat}"),
+            Blocking::Custom(blocks) => {
+                for (j, b) in blocks.iter().enumerate() {
+                    write!(f, "{}{b}", if j > 0 { "," } else { "" })?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn growing(horizon: usize, repeat: usize) -> Vec<usize> {
     let mut blocks = Vec::new();
     let (mut size, mut left) = (1, horizon);
     while left > 0 {
-        for _ in 0..4 {
+        for _ in 0..repeat {
             let b = size.min(left);
             if b == 0 {
                 break;
@@ -161,17 +196,23 @@ mod tests {
     #[test]
     fn growing_blocks_cover_the_horizon() {
         assert_eq!(
-            Blocking::Growing.blocks(40).unwrap(),
+            Blocking::Growing(4).blocks(40).unwrap(),
             [1, 1, 1, 1, 2, 2, 2, 2, 4, 4, 4, 4, 8, 4]
         );
-        assert_eq!(Blocking::Growing.blocks(80).unwrap().len(), 18);
-        assert_eq!(Blocking::Growing.blocks(3).unwrap(), [1, 1, 1]);
-        for n in 1..200 {
-            assert_eq!(
-                Blocking::Growing.blocks(n).unwrap().iter().sum::<usize>(),
-                n
-            );
+        assert_eq!(
+            Blocking::default().blocks(40).unwrap(),
+            [1, 1, 2, 2, 4, 4, 8, 8, 10]
+        );
+        assert_eq!(Blocking::Growing(4).blocks(80).unwrap().len(), 18);
+        assert_eq!(Blocking::Growing(2).blocks(3).unwrap(), [1, 1, 1]);
+        for r in 1..6 {
+            for n in 1..200 {
+                let blocks = Blocking::Growing(r).blocks(n).unwrap();
+                assert_eq!(blocks.iter().sum::<usize>(), n);
+                assert!(blocks.windows(2).all(|w| w[1] <= 2 * w[0]));
+            }
         }
+        assert_eq!(Blocking::Growing(1).blocks(7).unwrap(), [1, 2, 4]);
         assert_eq!(Blocking::Uniform.blocks(5).unwrap(), [1; 5]);
     }
 
@@ -180,6 +221,14 @@ mod tests {
         assert!(Blocking::Custom(vec![1, 0, 3]).blocks(4).is_err());
         assert!(Blocking::Custom(vec![1, 2]).blocks(4).is_err());
         assert!(Blocking::Custom(vec![1, 3]).blocks(4).is_ok());
+        assert!(Blocking::Growing(0).blocks(4).is_err());
+        for b in [
+            Blocking::Uniform,
+            Blocking::Growing(3),
+            Blocking::Custom(vec![1, 2, 5]),
+        ] {
+            assert_eq!(b.to_string().parse::<Blocking>(), Ok(b));
+        }
     }
 
     /// The shift source of node `k` is the interval containing step

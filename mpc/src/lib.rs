@@ -12,8 +12,8 @@
 //! Per DoF a double integrator `x = [q, qd]`, `u = qdd`, discretised
 //! exactly (zero-order hold). The horizon of `N` steps of `dt` is grouped
 //! into intervals of one or more steps ([`Blocking`], move blocking on a
-//! non-uniform grid): by default 1, 1, 1, 1, 2, 2, 2, 2, 4, … steps, so 14
-//! QP stages cover `N = 40`. Each interval is one exact step of its own
+//! non-uniform grid): by default 1, 1, 2, 2, 4, 4, … steps, so 9 QP
+//! stages cover `N = 40`. Each interval is one exact step of its own
 //! length with one input; its stage cost counts once per step it spans,
 //! against the reference averaged over it. The QP is sparse, with per stage
 //! the inputs, the linearised outputs `y = [f_crp, ω]`, two tilt-rate

@@ -120,9 +120,9 @@ impl Trajectory {
 /// let mut mpc = Mpc::new(Point(limits), Settings::builder().horizon(10).build().unwrap()).unwrap();
 /// mpc.step(&State::neutral(1).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
 /// let plan = mpc.plan();
-/// assert_eq!(plan.intervals(), 7); // blocks 1, 1, 1, 1, 2, 2, 2
-/// assert_eq!(plan.step_of(7), 10);
-/// assert!(plan.q(7)[0] > 0.0); // it accelerated forward
+/// assert_eq!(plan.intervals(), 5); // blocks 1, 1, 2, 2, 4
+/// assert_eq!(plan.step_of(5), 10);
+/// assert!(plan.q(5)[0] > 0.0); // it accelerated forward
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Plan<'a> {

@@ -594,7 +594,7 @@ mod tests {
     }
 
     /// Solves from a moving state toward a strong sustained reference on
-    /// the growing grid (blocks of 1 to 4 steps) and checks the solution
+    /// the growing grid (blocks of 1 to 8 steps) and checks the solution
     /// against independent evaluations: exact dynamics over each interval,
     /// the output linearisation, the cost of `Objective` (Clarabel's
     /// `½zᵀPz + qᵀz` plus the dropped constants), the terminal cones and
@@ -605,7 +605,7 @@ mod tests {
     fn solution_satisfies_model_and_cost() {
         let (grid, envelope, objective, mut problem) = setup(30, &JAC);
         let horizon = grid.intervals();
-        assert_eq!(horizon, 13); // 4 × 1, 4 × 2, 4 × 4, 2
+        assert_eq!(horizon, 8); // 1, 1, 2, 2, 4, 4, 8, 8
         let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
         let u_prev = [1.0, -0.5];
         let mut refs = vec![[1.5, 0.0, G, 0.0, 0.2, 0.0]; horizon];

@@ -224,7 +224,7 @@ impl Default for SettingsBuilder {
             inner: Settings {
                 horizon: 40,
                 dt: 0.05,
-                blocking: Blocking::Growing,
+                blocking: Blocking::Growing(2),
                 blocks: Vec::new(),
                 mode: Mode::Rti,
                 weights: Weights::default(),
@@ -253,7 +253,9 @@ impl SettingsBuilder {
         self
     }
     /// Grouping of the horizon's steps into QP intervals. Default
-    /// [`Blocking::Growing`].
+    /// [`Blocking::Growing`]`(2)`: 9 QP stages for `N = 40`, 7× faster per
+    /// step than [`Blocking::Uniform`] and within 5 % of its tracking on
+    /// the built-in scenarios (docs/RESULTS.md).
     pub fn blocking(mut self, blocking: Blocking) -> Self {
         self.inner.blocking = blocking;
         self

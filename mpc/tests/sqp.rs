@@ -29,7 +29,7 @@ fn plan_cost(mode: Mode, blocking: &Blocking, state: &State, window: &[[f64; 6]]
 /// the uniform grid only.
 #[test]
 fn sqp_never_worse_than_rti() {
-    for blocking in [Blocking::Uniform, Blocking::Growing] {
+    for blocking in [Blocking::Uniform, Blocking::default()] {
         sqp_against_rti(&blocking);
     }
 }

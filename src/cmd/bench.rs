@@ -120,7 +120,7 @@ fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result
     Ok(MpcRow {
         chain: preset.name().to_owned(),
         horizon,
-        blocking: blocking_name(blocking),
+        blocking: blocking.to_string(),
         intervals,
         steps: rows.len(),
         step_us_p50: s50,
@@ -137,16 +137,6 @@ fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result
         f_rmse: rms(0..3),
         omega_rmse: rms(3..6),
     })
-}
-
-/// `uniform`, `growing` or the block lengths joined by commas.
-fn blocking_name(blocking: &mpc::Blocking) -> String {
-    match blocking {
-        mpc::Blocking::Uniform => "uniform".into(),
-        mpc::Blocking::Growing => "growing".into(),
-        mpc::Blocking::Custom(b) => b.iter().map(usize::to_string).collect::<Vec<_>>().join(","),
-        _ => format!("{blocking:?}"),
-    }
 }
 
 /// Median and 99th percentile of `samples` (sorted in place).
@@ -237,7 +227,7 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
     if !args.skip_mpc {
         let presets = args.preset.map_or(Preset::ALL.to_vec(), |p| vec![p]);
         let blockings = if args.blocking.is_empty() {
-            vec![mpc::Blocking::Growing]
+            vec![mpc::Blocking::default()]
         } else {
             args.blocking.clone()
         };
@@ -250,7 +240,7 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
         for &p in &presets {
             for n in HORIZONS {
                 for blocking in &blockings {
-                    bar.set_message(format!("{p} N={n} {}", blocking_name(blocking)));
+                    bar.set_message(format!("{p} N={n} {blocking}"));
                     mpc_rows.push(bench_mpc(p, n, blocking)?);
                     bar.inc(1);
                 }
