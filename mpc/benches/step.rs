@@ -1,34 +1,22 @@
 //! Time of one `Mpc::step` (RTI, dt = 0.05 s) for N ∈ {20, 40, 80} on the
-//! growing grid and N = 40 on the uniform one, in closed loop on a lateral
-//! sine with a longitudinal offset, for the hand-written test hexapod
-//! (dense finite-difference Jacobian, 37 output evaluations per stage) and
-//! for the generated hexapod and Sapphire Space (analytic sparse
-//! Jacobians). Run: `cargo bench -p cuegen-mpc --bench step`.
+//! default growing grid and N = 40 on the uniform one, in closed loop on the
+//! urban scenario (cycled), for the hand-written test hexapod (dense
+//! finite-difference Jacobian, 37 output evaluations per stage) and for the
+//! generated hexapod and Sapphire Space (analytic sparse Jacobians), the
+//! workload of `cuegen bench`'s MPC table. Run: `cargo bench -p cuegen-mpc
+//! --bench step`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use kinematics_gen::{Preset, Variant};
-use mpc::{Blocking, Chain, GeneratedChain, Mpc, Settings, State};
+use mpc::{Blocking, Chain, GeneratedChain, Mpc, Scenario, Settings, State};
 
 const DT: f64 = 0.05;
 
-fn window() -> Vec<[f64; 6]> {
-    common::reference(2000, DT, |t| {
-        [
-            0.5,
-            2.0 * (0.5 * t).sin(),
-            common::G,
-            0.0,
-            0.0,
-            0.1 * (0.3 * t).sin(),
-        ]
-    })
-}
-
 fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
-    let refs = window();
+    let refs = Scenario::Urban.reference(DT).unwrap().samples().to_vec();
     let mut group = c.benchmark_group(format!("step/{name}"));
     for (horizon, blocking) in [
         (20, Blocking::default()),
@@ -49,7 +37,7 @@ fn bench_chain<C: Chain>(c: &mut Criterion, name: &str, chain: impl Fn() -> C) {
         let mut k = 0;
         group.bench_function(BenchmarkId::from_parameter(label), |b| {
             b.iter(|| {
-                let cmd = mpc.step(&state, &refs[k % 1000..]);
+                let cmd = mpc.step(&state, &refs[k % refs.len()..]);
                 state = common::advance(&state, cmd.qdd(), DT);
                 k += 1;
             })

@@ -107,7 +107,8 @@ pub enum FallbackReason {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum QpFailure {
-    /// Primal or dual infeasible (e.g. the state is already unsafe).
+    /// Primal or dual infeasible. Only the inputs' bounds are hard, so this
+    /// indicates a numerical failure (the QP is feasible from every state).
     Infeasible,
     /// Iteration limit reached.
     MaxIterations,

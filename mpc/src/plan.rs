@@ -160,3 +160,36 @@ impl<'a> Plan<'a> {
         self.traj.qdd(k)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On blocks [1, 2, 3] (steps 0 | 1 2 | 3 4 5), a shift by one step
+    /// gives node 0 (step 1) interval 1's input, node 1 (step 2) interval
+    /// 1's, node 2 (step 4) interval 2's; and a rollout integrates each
+    /// input over its interval's length exactly.
+    #[test]
+    fn shift_and_rollout_follow_the_grid() {
+        let grid = TimeGrid::new(&[1, 2, 3], 0.1);
+        let mut traj = Trajectory::new(2, 3);
+        for k in 0..3 {
+            traj.qdd_mut(k)
+                .copy_from_slice(&[k as f64 + 1.0, -(k as f64) - 1.0]);
+        }
+        traj.shift(&grid);
+        assert_eq!(traj.qdd(0), [2.0, -2.0]);
+        assert_eq!(traj.qdd(1), [2.0, -2.0]);
+        assert_eq!(traj.qdd(2), [3.0, -3.0]);
+        traj.rollout(&State::new(&[0.0, 1.0], &[0.5, 0.0]).unwrap(), &grid);
+        // q(t) = q0 + v0 t + u t²/2 piecewise, checked at t = 0.1, 0.3, 0.6.
+        let (mut q, mut v) = (0.0, 0.5);
+        for (k, h) in [(0, 0.1), (1, 0.2), (2, 0.3)] {
+            let u = traj.qdd(k)[0];
+            q += v * h + 0.5 * u * h * h;
+            v += u * h;
+            assert!((traj.q(k + 1)[0] - q).abs() < 1e-15);
+            assert!((traj.qd(k + 1)[0] - v).abs() < 1e-15);
+        }
+    }
+}
