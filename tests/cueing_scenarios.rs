@@ -41,12 +41,12 @@ fn corner_on_every_preset() {
             r.mode
         );
     }
-    // Measured (release, this machine): rti 0.885 / 0.607 / 0.140,
-    // washout 1.722 / 1.722 / 1.641 m/s².
+    // Measured (release, this machine, default growing grid): rti 0.899 /
+    // 0.640 / 0.138, washout 1.722 / 1.722 / 1.641 m/s².
     for (p, rti_bound) in [
         (Preset::Hexapod, 1.0),
-        (Preset::RubySpace, 0.69),
-        (Preset::SapphireSpace, 0.16),
+        (Preset::RubySpace, 0.72),
+        (Preset::SapphireSpace, 0.155),
     ] {
         let (rti, washout) = (get(p, CueMode::Rti), get(p, CueMode::Washout));
         assert!(rti < rti_bound, "{p}: rti f rmse {rti}");
@@ -54,8 +54,8 @@ fn corner_on_every_preset() {
         assert!(rti < washout, "{p}: rti {rti} must beat washout {washout}");
     }
     // The headline on the ±180° yaw-drive system: ignoring the CRP offset
-    // costs (measured 0.194 vs 0.140), and a chain linearised once about
-    // neutral costs much more (1.18).
+    // costs (measured 0.216 vs 0.138), and a chain linearised once about
+    // neutral costs much more (1.16).
     let s = Preset::SapphireSpace;
     assert!(get(s, CueMode::Mrp) > 1.2 * get(s, CueMode::Rti));
     assert!(get(s, CueMode::Lti) > 3.0 * get(s, CueMode::Rti));

@@ -64,23 +64,33 @@
 //! allocation (its timer map, rebuilt on every solve; no setting avoids it),
 //! so a step allocates once per QP. `tests/no_alloc.rs` proves both.
 //!
-//! # Horizon and step
+//! # Horizon, step and grid
 //!
-//! Tracking depends mostly on the preview `N·dt`, the step time on `N`
-//! (20 s runs of the test hexapod; RMSE of f_x for a 1 m/s² step and of f_y
-//! for a 2 m/s², 0.5 rad/s sine; washout 0.216 and 1.17; median step time
-//! on the sine, on the loaded 2-core machine; `cargo bench -p cuegen-mpc
-//! --bench horizon` prints this table):
+//! Tracking depends mostly on the preview `N·dt`, the step time on the
+//! number of QP stages; the growing grid keeps the stages few (20 s runs of
+//! the test hexapod; RMSE of f_x for a 1 m/s² step and of f_y for a
+//! 2 m/s², 0.5 rad/s sine; washout 0.216 and 1.17; median step time on the
+//! sine, on the 2-core machine with a soak run on the other core;
+//! `cargo bench -p cuegen-mpc --bench horizon` prints this table):
 //!
-//! | dt (s) | N | preview | step f_x | sine f_y | step (ms) |
-//! |---|---|---|---|---|---|
-//! | 0.05 | 20 | 1 s | 0.089 | 0.82 | 4.2 |
-//! | 0.05 | 40 | 2 s | 0.076 | 0.70 | 6.2 |
-//! | 0.05 | 60 | 3 s | 0.075 | 0.61 | 10.4 |
-//! | 0.1 | 20 | 2 s | 0.086 | 0.70 | 4.4 |
-//! | 0.02 | 100 | 2 s | 0.069 | 0.70 | 19.0 |
+//! | dt (s) | N | grid (stages) | preview | step f_x | sine f_y | step (ms) |
+//! |---|---|---|---|---|---|---|
+//! | 0.05 | 20 | uniform (20) | 1 s | 0.089 | 0.82 | 4.16 |
+//! | 0.05 | 20 | growing (7) | 1 s | 0.107 | 0.79 | 1.40 |
+//! | 0.05 | 40 | uniform (40) | 2 s | 0.076 | 0.70 | 9.55 |
+//! | 0.05 | 40 | growing (9) | 2 s | 0.079 | 0.68 | 1.75 |
+//! | 0.05 | 60 | uniform (60) | 3 s | 0.075 | 0.61 | 14.71 |
+//! | 0.05 | 60 | growing (10) | 3 s | 0.080 | 0.57 | 1.94 |
+//! | 0.1 | 20 | uniform (20) | 2 s | 0.086 | 0.70 | 4.26 |
+//! | 0.02 | 100 | uniform (100) | 2 s | 0.069 | 0.70 | 27.73 |
+//! | 0.02 | 100 | growing (12) | 2 s | 0.071 | 0.68 | 3.36 |
 //!
-//! The default is dt = 0.05 s with N = 40: a 2 s preview at 20 Hz.
+//! The default is dt = 0.05 s with N = 40 on the growing grid: a 2 s
+//! preview at 20 Hz in 9 QP stages. A longer preview helps wherever the
+//! future vehicle motion is known (4 s instead of 2 s cuts the urban
+//! specific-force RMSE of the presets by 39–84 %, docs/RESULTS.md) at
+//! almost the same step time; how far ahead the motion
+//! is known is the application's choice, so the default stays at 2 s.
 #![warn(missing_docs)]
 
 mod chain;

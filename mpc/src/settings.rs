@@ -253,9 +253,9 @@ impl SettingsBuilder {
         self
     }
     /// Grouping of the horizon's steps into QP intervals. Default
-    /// [`Blocking::Growing`]`(2)`: 9 QP stages for `N = 40`, 7× faster per
-    /// step than [`Blocking::Uniform`] and within 5 % of its tracking on
-    /// the built-in scenarios (docs/RESULTS.md).
+    /// [`Blocking::Growing`]`(2)`: 9 QP stages for `N = 40`, 5–8× faster per
+    /// step than [`Blocking::Uniform`] and within 6 % of its tracking at
+    /// `N = 20, 40` (docs/RESULTS.md).
     pub fn blocking(mut self, blocking: Blocking) -> Self {
         self.inner.blocking = blocking;
         self
