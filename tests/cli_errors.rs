@@ -164,6 +164,25 @@ fn invalid_controller_step_is_an_input_error() {
     );
 }
 
+/// A QP grid that does not sum to the horizon, or does not parse, is an
+/// input error naming what would be valid.
+#[test]
+fn invalid_blocking_is_an_input_error() {
+    let cue = ["cue", "--preset", "hexapod", "--scenario", "corner"];
+    fails_with(
+        &[&cue[..], &["--horizon", "10", "--blocking", "1,2,3"]].concat(),
+        &["blocking", "must sum to the horizon N"],
+    );
+    fails_with(
+        &[&cue[..], &["--blocking", "1,x"]].concat(),
+        &["expected uniform, growing, growing:R or block lengths"],
+    );
+    fails_with(
+        &[&cue[..], &["--blocking", "growing:0"]].concat(),
+        &["at least once"],
+    );
+}
+
 #[test]
 fn bench_rejects_non_positive_duration() {
     fails_with(

@@ -5,13 +5,18 @@
 
 use crate::grid::TimeGrid;
 use crate::plan::Trajectory;
-use crate::safety::Envelope;
+use crate::safety::{Envelope, QpBounds};
 use crate::settings::Settings;
 use crate::state::MAX_DOF;
 
 /// Indices of the roll and pitch body rates in `y`, the axes of the
 /// tilt-rate penalty.
 pub(crate) const TILT_AXES: [usize; 2] = [3, 4];
+
+/// Cost per unit of a state-bound slack `ξ` (a violation of one half-range
+/// of position or velocity) per node: larger than any multiplier of the
+/// bounds in these QPs, so the penalty is exact.
+pub(crate) const STATE_SLACK_PENALTY: f64 = 1e4;
 
 /// Scaled weights of the cost.
 #[derive(Clone, Debug)]
@@ -27,6 +32,9 @@ pub(crate) struct Objective {
     pub terminal_velocity: [f64; MAX_DOF],
     /// `(threshold, penalty)` of the tilt-rate excess.
     pub tilt: Option<(f64, f64)>,
+    /// QP bounds and `(q, qd)` half-ranges of every DoF, for the penalty
+    /// of [`STATE_SLACK_PENALTY`].
+    bounds: [Option<(QpBounds, f64, f64)>; MAX_DOF],
 }
 
 impl Objective {
@@ -51,9 +59,11 @@ impl Objective {
             tilt: settings
                 .tilt_rate_limit()
                 .map(|limit| (limit, settings.tilt_rate_penalty())),
+            bounds: [None; MAX_DOF],
         };
         for i in 0..o.dof {
             let (sq, sqd, sqdd) = envelope.half_ranges(i);
+            o.bounds[i] = Some((envelope.qp_bounds(i), sq, sqd));
             o.position[i] = w.position / (sq * sq);
             o.velocity[i] = w.velocity / (sqd * sqd);
             o.input[i] = w.input / (sqdd * sqdd);
@@ -80,10 +90,29 @@ impl Objective {
         c
     }
 
+    /// The smallest slack `ξ ≥ 0` that admits `(q, qd)` of DoF `i` in the
+    /// QP's soft bounds (and, at the last node, in its stoppability cones).
+    pub fn slack(&self, i: usize, q: f64, qd: f64, terminal: bool) -> f64 {
+        let Some((b, sq, sqd)) = self.bounds[i] else {
+            return 0.0;
+        };
+        let mut xi = ((q - b.q.1) / sq)
+            .max((b.q.0 - q) / sq)
+            .max((qd - b.qd.1) / sqd)
+            .max((b.qd.0 - qd) / sqd);
+        if terminal {
+            let up = q + qd * qd / (2.0 * b.brake_up) - b.q.1;
+            let down = b.q.0 - (q - qd * qd / (2.0 * b.brake_down));
+            xi = xi.max(up / sq).max(down / sq);
+        }
+        xi.max(0.0)
+    }
+
     /// Full cost of a trajectory on `grid` whose outputs at the nodes are
     /// `outputs[k]`, against the references `refs[k]`, after the command
     /// `u_prev`. Each interval's stage cost counts once per step it spans
-    /// (the jerk term once per input change).
+    /// (the jerk term once per input change); state-bound violations cost
+    /// [`STATE_SLACK_PENALTY`] per unit of [`Objective::slack`], as in the QP.
     pub fn evaluate(
         &self,
         traj: &Trajectory,
@@ -105,7 +134,8 @@ impl Objective {
                 stage += self.input[i] * u[i] * u[i]
                     + self.position[i] * q[i] * q[i]
                     + self.velocity[i] * qd[i] * qd[i];
-                cost += self.input_rate[i] * (u[i] - before[i]).powi(2);
+                cost += self.input_rate[i] * (u[i] - before[i]).powi(2)
+                    + STATE_SLACK_PENALTY * self.slack(i, q[i], qd[i], k + 1 == horizon);
             }
             cost += weight * stage;
         }

@@ -50,7 +50,7 @@ use crate::csc::Triplets;
 use crate::error::Error;
 use crate::grid::TimeGrid;
 use crate::integrator;
-use crate::objective::{Objective, TILT_AXES};
+use crate::objective::{Objective, STATE_SLACK_PENALTY, TILT_AXES};
 use crate::plan::Trajectory;
 use crate::safety::Envelope;
 use crate::settings::Settings;
@@ -59,11 +59,6 @@ use crate::state::{State, MAX_DOF};
 /// Marks a Jacobian entry of stage 0 whose column is a state (data, not a
 /// variable).
 const NOT_A_VARIABLE: usize = usize::MAX;
-
-/// Cost per unit of a state-bound slack `ξ` (a violation of one half-range
-/// of position or velocity) per node: larger than any multiplier of the
-/// bounds in these QPs, so the penalty is exact.
-const STATE_SLACK_PENALTY: f64 = 1e4;
 
 /// Result of one QP solve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -670,10 +665,12 @@ mod tests {
     /// the QP still solves, brakes x at full deceleration and pays slack
     /// only where it must: at node 1 the position bound is exceeded by
     /// exactly what full braking cannot avoid (checked against the exact
-    /// step), and no slack appears on θ, whose bounds hold.
+    /// step), no slack appears on θ, whose bounds hold, and every slack is
+    /// the one `Objective::slack` computes from the state (bounds and, at
+    /// the last node, the stoppability cones).
     #[test]
     fn unreachable_bounds_cost_slack_not_infeasibility() {
-        let (grid, envelope, _, mut problem) = setup(10, &JAC);
+        let (grid, envelope, objective, mut problem) = setup(10, &JAC);
         let x0 = State::new(&[0.29, 0.0], &[0.5, 0.0]).unwrap();
         problem.set_initial_state(&x0);
         let rest = Trajectory::new(2, grid.intervals());
@@ -701,6 +698,20 @@ mod tests {
         );
         for k in 1..=grid.intervals() {
             assert!(problem.slack(k, 1).abs() < 1e-6);
+        }
+        // At the optimum every slack is the smallest that admits the
+        // rolled-out state, which is what the nonlinear cost charges.
+        traj.rollout(&x0, &grid);
+        for k in 1..=grid.intervals() {
+            for i in 0..2 {
+                let terminal = k == grid.intervals();
+                let needed = objective.slack(i, traj.q(k)[i], traj.qd(k)[i], terminal);
+                assert!(
+                    (problem.slack(k, i) - needed).abs() < 1e-5,
+                    "node {k} dof {i}: {} vs {needed}",
+                    problem.slack(k, i)
+                );
+            }
         }
     }
 
