@@ -65,6 +65,32 @@ struct BenchJson {
 /// Horizons the MPC is timed at.
 const HORIZONS: [usize; 3] = [20, 40, 80];
 
+/// An [`mpc::Mpc`] that records where the time of each step went.
+struct PhaseTimed<'a> {
+    mpc: mpc::Mpc<&'a dyn mpc::Chain>,
+    /// µs per step: linearise, QP update, Clarabel solve.
+    phases: [Vec<f64>; 3],
+}
+
+impl mpc::MotionCueing for PhaseTimed<'_> {
+    fn dt(&self) -> f64 {
+        self.mpc.settings().dt()
+    }
+
+    fn step(&mut self, state: &mpc::State, reference: &[[f64; 6]]) -> mpc::Command {
+        let command = self.mpc.step(state, reference);
+        let t = self.mpc.last_step_times();
+        for (v, d) in self
+            .phases
+            .iter_mut()
+            .zip([t.linearise, t.qp_update, t.solve])
+        {
+            v.push(d.as_secs_f64() * 1e6);
+        }
+        command
+    }
+}
+
 /// Times the RTI MPC in closed loop on the urban scenario: whole step and
 /// its phases, µs, per step, and the tracking it reaches.
 fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result<MpcRow, CliError> {
@@ -76,56 +102,34 @@ fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result
         .build()
         .map_err(|e| CliError::Input(e.to_string()))?;
     let intervals = settings.blocks().len();
-    let dt = settings.dt();
     let reference = Scenario::Urban
-        .reference(dt)
+        .reference(settings.dt())
         .map_err(|e| CliError::Runtime(e.to_string()))?;
-    let mut mpc =
-        Mpc::new(&chain as &dyn Chain, settings).map_err(|e| CliError::Runtime(e.to_string()))?;
-    let n = chain.dof();
-    let mut state = State::neutral(n).map_err(|e| CliError::Runtime(e.to_string()))?;
-    let rows = reference.samples();
-    let (mut step, mut lin, mut upd, mut sol) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut iterations = 0u64;
-    let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
-    let mut squared = [0.0; 6];
-    for k in 0..rows.len() {
-        let t = Instant::now();
-        let cmd = mpc.step(&state, &rows[k..]);
-        step.push(t.elapsed().as_secs_f64() * 1e6);
-        let times = mpc.last_step_times();
-        lin.push(times.linearise.as_secs_f64() * 1e6);
-        upd.push(times.qp_update.as_secs_f64() * 1e6);
-        sol.push(times.solve.as_secs_f64() * 1e6);
-        iterations += u64::from(cmd.solver_iterations());
-        let mut y = [0.0; 6];
-        chain.eval(state.q(), state.qd(), cmd.qdd(), &mut y);
-        for c in 0..6 {
-            squared[c] += (y[c] - rows[k][c]).powi(2);
-        }
-        for i in 0..n {
-            (q[i], qd[i]) = mpc::integrate(state.q()[i], state.qd()[i], cmd.qdd()[i], dt);
-        }
-        state = State::new(&q, &qd).map_err(|e| CliError::Runtime(e.to_string()))?;
-    }
-    let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
-    let (step_max, solve_max) = (max(&step), max(&sol));
-    let (s50, s99) = median_p99(&mut step);
+    let mut timed = PhaseTimed {
+        mpc: Mpc::new(&chain as &dyn Chain, settings)
+            .map_err(|e| CliError::Runtime(e.to_string()))?,
+        phases: Default::default(),
+    };
+    let initial = State::neutral(chain.dof()).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let metrics = mpc::simulate(&chain, &mut timed, reference.samples(), &initial).metrics();
+    let [mut lin, mut upd, mut sol] = timed.phases;
+    let solve_max = sol.iter().copied().fold(0.0, f64::max);
     let (l50, l99) = median_p99(&mut lin);
     let (u50, u99) = median_p99(&mut upd);
     let (q50, q99) = median_p99(&mut sol);
+    let us = |d: std::time::Duration| d.as_secs_f64() * 1e6;
     let rms = |c: std::ops::Range<usize>| {
-        (squared[c].iter().sum::<f64>() / (3 * rows.len()) as f64).sqrt()
+        (metrics.rmse[c].iter().map(|e| e * e).sum::<f64>() / 3.0).sqrt()
     };
     Ok(MpcRow {
         chain: preset.name().to_owned(),
         horizon,
         blocking: blocking.to_string(),
         intervals,
-        steps: rows.len(),
-        step_us_p50: s50,
-        step_us_p99: s99,
-        step_us_max: step_max,
+        steps: reference.samples().len(),
+        step_us_p50: us(metrics.step_time_p50),
+        step_us_p99: us(metrics.step_time_p99),
+        step_us_max: us(metrics.step_time_max),
         linearise_us_p50: l50,
         linearise_us_p99: l99,
         update_us_p50: u50,
@@ -133,7 +137,7 @@ fn bench_mpc(preset: Preset, horizon: usize, blocking: &mpc::Blocking) -> Result
         solve_us_p50: q50,
         solve_us_p99: q99,
         solve_us_max: solve_max,
-        iterations_mean: iterations as f64 / rows.len() as f64,
+        iterations_mean: metrics.solver_iterations_mean,
         f_rmse: rms(0..3),
         omega_rmse: rms(3..6),
     })
