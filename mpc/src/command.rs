@@ -1,6 +1,7 @@
 //! The output of one controller step: accelerations and a status.
 
 use crate::state::MAX_DOF;
+use qp::QpFailure;
 
 /// Accelerations `qdd` to apply for one step, with how they were obtained.
 ///
@@ -101,19 +102,6 @@ pub enum FallbackReason {
     },
     /// The planned (or filter) command would leave the safe set.
     UnsafeCommand,
-}
-
-/// Clarabel outcomes that count as a failed QP.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum QpFailure {
-    /// Primal or dual infeasible. Only the inputs' bounds are hard, so this
-    /// indicates a numerical failure (the QP is feasible from every state).
-    Infeasible,
-    /// Iteration limit reached.
-    MaxIterations,
-    /// Numerical error or insufficient progress.
-    Numerical,
 }
 
 /// The safe substitute applied on a fallback.

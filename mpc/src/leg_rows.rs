@@ -43,11 +43,11 @@
 
 use cuegen_runtime::{LegLimits, LegOutputs, Legs};
 
-use crate::csc::Triplets;
 use crate::objective::STATE_SLACK_PENALTY;
 use crate::plan::Trajectory;
 use crate::safety::QP_MARGIN;
 use crate::state::MAX_DOF;
+use qp::Triplets;
 
 /// Legs of a hexapod.
 pub(crate) const LEGS: usize = 6;

@@ -130,10 +130,8 @@
 #![warn(missing_docs)]
 
 mod chain;
-mod clarabel_qp;
 mod command;
 mod config;
-mod csc;
 mod cueing;
 mod error;
 mod generated;
@@ -171,7 +169,7 @@ mod washout;
 mod windows;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
-pub use command::{Command, FallbackAction, FallbackReason, QpFailure, Status};
+pub use command::{Command, FallbackAction, FallbackReason, Status};
 pub use cuegen_runtime::Outputs;
 pub use cueing::MotionCueing;
 pub use error::Error;
@@ -187,6 +185,7 @@ pub use perception::{Perceived, Perception, Thresholds};
 pub use pipelined::Pipelined;
 pub use plan::{Plan, Sample};
 pub use preview::{Preview, Previewed};
+pub use qp::QpFailure;
 pub use reference::{Reference, ReferenceError, GRAVITY};
 pub use reference_input::{
     read_reference, read_reference_csv, write_reference_csv, ReferenceInputError,

@@ -3,7 +3,6 @@
 use std::time::{Duration, Instant};
 
 use crate::chain::{Chain, HexapodLimits, Legs};
-use crate::clarabel_qp::QpOutcome;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
 use crate::error::Error;
@@ -15,6 +14,7 @@ use crate::problem::Problem;
 use crate::safety::Envelope;
 use crate::settings::{Mode, Settings};
 use crate::state::{State, MAX_DOF};
+use qp::Outcome as QpOutcome;
 
 /// Backtracking steps of the SQP line search.
 const LINE_SEARCH_STEPS: usize = 4;

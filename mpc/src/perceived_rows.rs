@@ -24,11 +24,11 @@
 //! on `h_k` only, so `A` and `P` are constant; each step writes the stage-0
 //! offsets and the bands into `b` and the references into `q`.
 
-use crate::csc::Triplets;
 use crate::grid::TimeGrid;
 use crate::perception::Perception;
 use crate::settings::Weights;
 use crate::vestibular::{input_offset, Discrete};
+use qp::Triplets;
 
 /// Channels: the three otoliths, then the three canals.
 const CHANNELS: usize = 6;

@@ -56,9 +56,6 @@ use clarabel::solver::SupportedConeT;
 
 use cuegen_runtime::Legs;
 
-use crate::clarabel_qp::{ClarabelQp, QpData, QpOutcome};
-use crate::command::QpFailure;
-use crate::csc::Triplets;
 use crate::error::Error;
 use crate::grid::TimeGrid;
 use crate::integrator;
@@ -70,6 +67,8 @@ use crate::safety::Envelope;
 use crate::settings::{CueObjective, Settings};
 use crate::state::State;
 use crate::terminal::{push_terminal_cones, TerminalDof};
+use qp::Triplets;
+use qp::{ClarabelQp, ClarabelSettings, Outcome as QpOutcome, QpData, QpFailure};
 
 /// Marks a Jacobian entry of stage 0 whose column is a state (data, not a
 /// variable).
@@ -438,7 +437,7 @@ impl Problem {
             b: &b,
             cones: &cones,
         };
-        let solver = ClarabelQp::new(settings, &qp)?;
+        let solver = ClarabelQp::new(&clarabel_settings(settings), &qp).map_err(Error::Solver)?;
         let a_nz = a_matrix.nzval;
 
         let mut problem = Problem {
@@ -645,6 +644,16 @@ impl Problem {
     #[cfg(test)]
     pub fn objective_value(&self) -> f64 {
         self.solver.objective_value()
+    }
+}
+
+/// Clarabel's settings from the MPC's.
+pub(crate) fn clarabel_settings(settings: &Settings) -> ClarabelSettings {
+    ClarabelSettings {
+        max_iterations: settings.solver_max_iterations(),
+        tolerance: settings.solver_tolerance(),
+        iterative_refinement: settings.iterative_refinement(),
+        deadlines: settings.deadline().is_some(),
     }
 }
 

@@ -6,8 +6,8 @@
 
 use clarabel::solver::SupportedConeT;
 
-use crate::csc::Triplets;
 use crate::safety::QpBounds;
+use qp::Triplets;
 
 /// The terminal variables of one DoF: columns of `q_M`, `qd_M`, `ξ_M`.
 #[derive(Clone, Copy, Debug)]

@@ -6,7 +6,7 @@ use clarabel::algebra::CscMatrix;
 
 /// Triplets of an `m × n` matrix; repeated coordinates are summed.
 #[derive(Debug, Default)]
-pub(crate) struct Triplets {
+pub struct Triplets {
     rows: Vec<usize>,
     cols: Vec<usize>,
     vals: Vec<f64>,

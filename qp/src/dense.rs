@@ -1,0 +1,110 @@
+//! Small dense kernels on column-major storage, for stage sizes of about
+//! 6 to 42: Cholesky, triangular solves and the products of the Riccati
+//! recursion. Written for these sizes and allocation-free.
+
+/// Lower Cholesky factor of the leading `n × n` block of `a` (leading
+/// dimension `ld`) in place, with `shift` added to the diagonal; the
+/// strict upper triangle is left as it was. `false` if a pivot is not
+/// positive and finite.
+pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, shift: f64) -> bool {
+    for j in 0..n {
+        let mut d = a[j * ld + j] + shift;
+        for k in 0..j {
+            let l = a[k * ld + j];
+            d -= l * l;
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * ld + j] = d;
+        let inv = 1.0 / d;
+        for i in j + 1..n {
+            let mut s = a[j * ld + i];
+            for k in 0..j {
+                s -= a[k * ld + i] * a[k * ld + j];
+            }
+            a[j * ld + i] = s * inv;
+        }
+    }
+    true
+}
+
+/// `x ← L⁻¹ x` for the lower factor `l` (`n × n`, leading dimension `ld`).
+pub(crate) fn solve_lower(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
+    for j in 0..n {
+        let xj = x[j] / l[j * ld + j];
+        x[j] = xj;
+        for i in j + 1..n {
+            x[i] -= l[j * ld + i] * xj;
+        }
+    }
+}
+
+/// `x ← L⁻ᵀ x` for the lower factor `l`.
+pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
+    for j in (0..n).rev() {
+        let mut s = x[j];
+        for i in j + 1..n {
+            s -= l[j * ld + i] * x[i];
+        }
+        x[j] = s / l[j * ld + j];
+    }
+}
+
+/// `a ← a + s·v vᵀ` on the entries `idx` of the `ld × ld` matrix `a`
+/// (both triangles), with `v` dense.
+pub(crate) fn rank1_on(a: &mut [f64], ld: usize, idx: &[usize], v: &[f64], s: f64) {
+    for &j in idx {
+        let sj = s * v[j];
+        if sj == 0.0 {
+            continue;
+        }
+        let col = &mut a[j * ld..j * ld + ld];
+        for &i in idx {
+            col[i] += sj * v[i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The factor reproduces a random symmetric positive definite matrix
+    /// and the two triangular solves invert it.
+    #[test]
+    fn cholesky_and_solves_invert_spd() {
+        let n = 7;
+        let mut b = vec![0.0; n * n];
+        for (i, v) in b.iter_mut().enumerate() {
+            *v = ((i * 37 % 11) as f64 - 5.0) / 3.0;
+        }
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[j * n + i] = (0..n).map(|k| b[k * n + i] * b[k * n + j]).sum::<f64>()
+                    + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let mut l = a.clone();
+        assert!(cholesky(&mut l, n, n, 0.0));
+        for i in 0..n {
+            for j in 0..=i {
+                let llt: f64 = (0..=j).map(|k| l[k * n + i] * l[k * n + j]).sum();
+                assert!((llt - a[j * n + i]).abs() < 1e-12);
+            }
+        }
+        let rhs: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
+        let mut x = rhs.clone();
+        solve_lower(&l, n, n, &mut x);
+        solve_lower_transposed(&l, n, n, &mut x);
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[j * n + i] * x[j]).sum();
+            assert!((ax - rhs[i]).abs() < 1e-11);
+        }
+        let mut indefinite = a.clone();
+        indefinite[0] = -1.0;
+        assert!(!cholesky(&mut indefinite, n, n, 0.0));
+    }
+}

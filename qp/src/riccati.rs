@@ -1,0 +1,1358 @@
+//! The Riccati interior-point solver: primal-dual, Mehrotra's
+//! predictor-corrector, one factorisation per iteration stage by stage.
+//!
+//! Every inequality `g_i(z, ζ) ≤ 0` (each finite side of a row, each
+//! quadratic row, each `ζ ≥ 0`) gets a slack `t_i ≥ 0` and a multiplier
+//! `λ_i ≥ 0`. With `Γ = λ/t`, the Newton step is the equality-constrained
+//! QP of one stage chain: the Hessian `H + Σ λ ∇²g + Σ Γ ∇g ∇gᵀ`, the
+//! dynamics as they are. The slacks `ζ` of a stage enter only its own
+//! rows and have no quadratic cost, so each is eliminated exactly by a
+//! rank-1 Schur complement before the recursion (a scalar pivot `Σ Γ c²`
+//! and a coupling vector on `z`). The recursion is the classical Riccati
+//! one (`H̃ = H̄ + FᵀPF`, Cholesky of `H̃_uu`, `P = H̃_xx − H̃_xu H̃_uu⁻¹
+//! H̃_ux`) with `F` sparse; a failed Cholesky is retried with a growing
+//! diagonal shift (the regularisation ladder). The dynamics multipliers
+//! come out of the forward pass (`π_{k+1} = P Δx + p`), so the dual
+//! residual is exact at every iterate. Termination: primal, dual and
+//! complementarity residuals below the tolerance (see [`Settings`]).
+//!
+//! After [`RiccatiSolver::new`] nothing allocates; the same data give
+//! bit-identical results.
+
+// Index loops over stage vectors mirror the formulas in the docs.
+#![allow(clippy::needless_range_loop)]
+
+use std::time::Instant;
+
+use crate::dense;
+use crate::outcome::{Outcome, QpFailure};
+use crate::stage_qp::{Quad, Stage, StageQp};
+
+/// Settings of the Riccati solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Iteration limit.
+    pub max_iterations: u32,
+    /// Tolerance of the primal residual (absolute, rows in their units),
+    /// the dual residual (relative to the cost's gradient scale, at
+    /// least 1) and the complementarity gap (relative to the objective,
+    /// at least 1).
+    pub tolerance: f64,
+    /// The tolerance of a reduced-accuracy solution, accepted at the
+    /// iteration limit or when the iterates stall.
+    pub reduced_tolerance: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            max_iterations: 60,
+            tolerance: 1e-8,
+            reduced_tolerance: 1e-5,
+        }
+    }
+}
+
+/// Where an inequality comes from.
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    /// Upper side of row `r` (stage-local index).
+    Upper(usize),
+    /// Lower side of row `r`.
+    Lower(usize),
+    /// Quadratic row `q`.
+    Quad(usize),
+    /// `ζ_j ≥ 0`.
+    Slack(usize),
+}
+
+/// Fixed per-stage index data.
+#[derive(Clone, Debug)]
+struct StageIndex {
+    /// First inequality of the stage.
+    first: usize,
+    /// The stage's inequalities.
+    kinds: Vec<Kind>,
+    /// Position in `kinds` of the upper and lower side of every row, of
+    /// every quad and slack.
+    row_sides: Vec<[usize; 2]>,
+    quad_pos: Vec<usize>,
+    slack_pos: Vec<usize>,
+    /// First slack of the stage in the global `ζ`.
+    zeta: usize,
+    /// Rows and quads of every slack (CSR).
+    slack_rows_ptr: Vec<usize>,
+    slack_rows: Vec<usize>,
+    slack_quads_ptr: Vec<usize>,
+    slack_quads: Vec<usize>,
+}
+
+/// Fraction of the way to the boundary that a step may go.
+const STEP_FRACTION: f64 = 0.99;
+
+/// Diagonal shifts of the regularisation ladder, relative to the largest
+/// diagonal entry of `H̃_uu` (and at least this absolutely).
+const REGULARISATION: [f64; 5] = [0.0, 1e-12, 1e-10, 1e-8, 1e-6];
+
+/// The Riccati interior-point solver of a [`StageQp`] of one structure.
+#[derive(Clone, Debug)]
+pub struct RiccatiSolver {
+    settings: Settings,
+    nx: usize,
+    nu: usize,
+    horizon: usize,
+    index: Vec<StageIndex>,
+    // Iterate.
+    z: Vec<f64>,
+    zeta: Vec<f64>,
+    t: Vec<f64>,
+    lambda: Vec<f64>,
+    pi: Vec<f64>,
+    // Residuals.
+    rp: Vec<f64>,
+    /// Dual residual of `z` without the dynamics multipliers, and of `ζ`.
+    rd_z: Vec<f64>,
+    rd_zeta: Vec<f64>,
+    /// Dynamics residual `F z + b − x_{k+1}` per stage.
+    rdyn: Vec<f64>,
+    /// Quadratic rows' `vᵀz + v0` (flat per stage like the quads).
+    quad_w: Vec<f64>,
+    /// Rows' `aᵀz` (flat over the stages' rows).
+    row_az: Vec<f64>,
+    row_first: Vec<usize>,
+    quad_first: Vec<usize>,
+    // Newton system.
+    gamma: Vec<f64>,
+    rc: Vec<f64>,
+    /// `(λ rp − rc)/t`: the right-hand side's share of each inequality.
+    rhs: Vec<f64>,
+    hbar: Vec<f64>,
+    /// Pivot `Σ Γ c²` of every slack.
+    zeta_pivot: Vec<f64>,
+    /// Gradient of the eliminated slacks.
+    zeta_grad: Vec<f64>,
+    chol: Vec<f64>,
+    gain: Vec<f64>,
+    cost_to_go: Vec<f64>,
+    cost_grad: Vec<f64>,
+    lg: Vec<f64>,
+    pf: Vec<f64>,
+    gbar: Vec<f64>,
+    // Step.
+    dz: Vec<f64>,
+    dzeta: Vec<f64>,
+    dt: Vec<f64>,
+    dlambda: Vec<f64>,
+    pi_new: Vec<f64>,
+    dt_aff: Vec<f64>,
+    dlambda_aff: Vec<f64>,
+    scratch: Vec<f64>,
+    touched: Vec<usize>,
+    mark: Vec<bool>,
+    iterations: u32,
+    objective: f64,
+}
+
+impl RiccatiSolver {
+    /// Sets the solver up for the structure of `qp`; all its memory is
+    /// allocated here.
+    pub fn new(qp: &StageQp, settings: Settings) -> Self {
+        let (nx, nu, nz, horizon) = (qp.nx, qp.nu, qp.nz(), qp.horizon());
+        let mut index = Vec::with_capacity(horizon + 1);
+        let (mut first, mut zeta, mut rows, mut quads) = (0, 0, 0, 0);
+        let (mut row_first, mut quad_first) = (Vec::new(), Vec::new());
+        for s in &qp.stages {
+            let mut kinds = Vec::new();
+            let mut row_sides = Vec::with_capacity(s.rows.len());
+            for r in 0..s.rows.len() {
+                row_sides.push([kinds.len(), kinds.len() + 1]);
+                kinds.push(Kind::Upper(r));
+                kinds.push(Kind::Lower(r));
+            }
+            let quad_pos = (0..s.quads.len())
+                .map(|q| {
+                    kinds.push(Kind::Quad(q));
+                    kinds.len() - 1
+                })
+                .collect();
+            let slack_pos = (0..s.penalties.len())
+                .map(|j| {
+                    kinds.push(Kind::Slack(j));
+                    kinds.len() - 1
+                })
+                .collect();
+            let nslack = s.penalties.len();
+            let csr = |of: &dyn Fn(usize) -> Option<usize>, count: usize| {
+                let mut ptr = vec![0; nslack + 1];
+                for i in 0..count {
+                    if let Some(j) = of(i) {
+                        ptr[j + 1] += 1;
+                    }
+                }
+                for j in 0..nslack {
+                    ptr[j + 1] += ptr[j];
+                }
+                let mut fill = ptr.clone();
+                let mut list = vec![0; ptr[nslack]];
+                for i in 0..count {
+                    if let Some(j) = of(i) {
+                        list[fill[j]] = i;
+                        fill[j] += 1;
+                    }
+                }
+                (ptr, list)
+            };
+            let (slack_rows_ptr, slack_rows) =
+                csr(&|r| s.rows[r].slack.map(|(j, _)| j), s.rows.len());
+            let (slack_quads_ptr, slack_quads) =
+                csr(&|q| s.quads[q].slack.map(|(j, _)| j), s.quads.len());
+            row_first.push(rows);
+            quad_first.push(quads);
+            rows += s.rows.len();
+            quads += s.quads.len();
+            let count = kinds.len();
+            index.push(StageIndex {
+                first,
+                kinds,
+                row_sides,
+                quad_pos,
+                slack_pos,
+                zeta,
+                slack_rows_ptr,
+                slack_rows,
+                slack_quads_ptr,
+                slack_quads,
+            });
+            first += count;
+            zeta += nslack;
+        }
+        let m = first;
+        let stages = horizon + 1;
+        RiccatiSolver {
+            settings,
+            nx,
+            nu,
+            horizon,
+            index,
+            z: vec![0.0; stages * nz],
+            zeta: vec![0.0; zeta],
+            t: vec![1.0; m],
+            lambda: vec![1.0; m],
+            pi: vec![0.0; stages * nx],
+            rp: vec![0.0; m],
+            rd_z: vec![0.0; stages * nz],
+            rd_zeta: vec![0.0; zeta],
+            rdyn: vec![0.0; stages * nx],
+            quad_w: vec![0.0; quads],
+            row_az: vec![0.0; rows],
+            row_first,
+            quad_first,
+            gamma: vec![0.0; m],
+            rc: vec![0.0; m],
+            rhs: vec![0.0; m],
+            hbar: vec![0.0; stages * nz * nz],
+            zeta_pivot: vec![0.0; zeta],
+            zeta_grad: vec![0.0; zeta],
+            chol: vec![0.0; stages * nu * nu],
+            gain: vec![0.0; stages * nu * nx],
+            cost_to_go: vec![0.0; stages * nx * nx],
+            cost_grad: vec![0.0; stages * nx],
+            lg: vec![0.0; stages * nu],
+            pf: vec![0.0; nx * nz],
+            gbar: vec![0.0; stages * nz],
+            dz: vec![0.0; stages * nz],
+            dzeta: vec![0.0; zeta],
+            dt: vec![0.0; m],
+            dlambda: vec![0.0; m],
+            pi_new: vec![0.0; stages * nx],
+            dt_aff: vec![0.0; m],
+            dlambda_aff: vec![0.0; m],
+            scratch: vec![0.0; nz],
+            touched: Vec::with_capacity(nz),
+            mark: vec![false; nz],
+            iterations: 0,
+            objective: 0.0,
+        }
+    }
+
+    /// The inputs `u_k` of the start (and, after a solve, of the
+    /// solution), `nu` per stage `k < M`, in one slice of stride `nz`:
+    /// write them before [`RiccatiSolver::solve`] to warm-start.
+    pub fn input(&self, k: usize) -> &[f64] {
+        let nz = self.nx + self.nu;
+        &self.z[k * nz..k * nz + self.nu]
+    }
+
+    /// The start's inputs of stage `k`, to be written before a solve.
+    pub fn input_mut(&mut self, k: usize) -> &mut [f64] {
+        let nz = self.nx + self.nu;
+        &mut self.z[k * nz..k * nz + self.nu]
+    }
+
+    /// `z_k` of the last solution (stage 0's state part is `x_0`).
+    pub fn z(&self, k: usize) -> &[f64] {
+        let nz = self.nx + self.nu;
+        &self.z[k * nz..(k + 1) * nz]
+    }
+
+    /// The slacks of stage `k` at the last solution.
+    pub fn slacks(&self, k: usize) -> &[f64] {
+        let first = self.index[k].zeta;
+        let end = self.index.get(k + 1).map_or(self.zeta.len(), |s| s.zeta);
+        &self.zeta[first..end]
+    }
+
+    /// Multipliers of a row of stage `k` (upper side, lower side).
+    pub fn row_multipliers(&self, k: usize, row: usize) -> (f64, f64) {
+        let s = &self.index[k];
+        let [up, lo] = s.row_sides[row];
+        (self.lambda[s.first + up], self.lambda[s.first + lo])
+    }
+
+    /// Multiplier of quadratic row `q` of stage `k`.
+    pub fn quad_multiplier(&self, k: usize, q: usize) -> f64 {
+        let s = &self.index[k];
+        self.lambda[s.first + s.quad_pos[q]]
+    }
+
+    /// Multiplier of `ζ_j ≥ 0` of stage `k`.
+    pub fn slack_multiplier(&self, k: usize, j: usize) -> f64 {
+        let s = &self.index[k];
+        self.lambda[s.first + s.slack_pos[j]]
+    }
+
+    /// Multiplier of the dynamics that define `x_k`, `k ∈ 1..=M` (the
+    /// Lagrangian holds `πᵀ(F z_{k−1} + b − x_k)`).
+    pub fn dynamics_multiplier(&self, k: usize) -> &[f64] {
+        &self.pi[k * self.nx..(k + 1) * self.nx]
+    }
+
+    /// Iterations of the last solve.
+    pub fn iterations(&self) -> u32 {
+        self.iterations
+    }
+
+    /// Objective of the last iterate.
+    pub fn objective(&self) -> f64 {
+        self.objective
+    }
+
+    /// Solves `qp` (of the structure given to [`RiccatiSolver::new`])
+    /// from the inputs in [`RiccatiSolver::input_mut`] (rolled out
+    /// through the dynamics; slacks and multipliers start afresh),
+    /// stopping at `deadline`.
+    pub fn solve(&mut self, qp: &StageQp, deadline: Option<Instant>) -> Outcome {
+        self.iterations = 0;
+        if !self.start(qp) {
+            return Outcome::Failed(QpFailure::Numerical);
+        }
+        let mut best = f64::INFINITY;
+        let mut stall = 0;
+        loop {
+            let (res_p, res_d, gap, mu) = self.residuals(qp);
+            let obj_scale = self.objective.abs().max(1.0);
+            let tol = self.settings.tolerance;
+            let finite = res_p.is_finite() && res_d.is_finite() && gap.is_finite();
+            if !finite {
+                return Outcome::Failed(QpFailure::Numerical);
+            }
+            if res_p <= tol && res_d <= tol && gap <= tol * obj_scale {
+                return Outcome::Solved;
+            }
+            let reduced = |s: &Self| {
+                let rt = s.settings.reduced_tolerance;
+                res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
+            };
+            let merit = res_p.max(res_d).max(gap / obj_scale);
+            if std::env::var_os("QP_TRACE").is_some() {
+                eprintln!(
+                    "it {} p {res_p:.3e} d {res_d:.3e} gap {gap:.3e} mu {mu:.3e} obj {:.6e}",
+                    self.iterations, self.objective
+                );
+            }
+            if merit < 0.5 * best {
+                best = merit;
+                stall = 0;
+            } else {
+                stall += 1;
+            }
+            if self.iterations >= self.settings.max_iterations || stall >= 8 {
+                return if reduced(self) {
+                    Outcome::Reduced
+                } else if self.iterations >= self.settings.max_iterations {
+                    Outcome::Failed(QpFailure::MaxIterations)
+                } else {
+                    Outcome::Failed(QpFailure::Numerical)
+                };
+            }
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return Outcome::Deadline;
+            }
+            if !self.factorise(qp) {
+                return Outcome::Failed(QpFailure::Numerical);
+            }
+            // Predictor.
+            for i in 0..self.t.len() {
+                self.rc[i] = self.lambda[i] * self.t[i];
+            }
+            self.newton(qp);
+            let alpha_aff = self.step_length();
+            let m = self.t.len().max(1) as f64;
+            let mu_aff: f64 = (0..self.t.len())
+                .map(|i| {
+                    (self.t[i] + alpha_aff * self.dt[i])
+                        * (self.lambda[i] + alpha_aff * self.dlambda[i])
+                })
+                .sum::<f64>()
+                / m;
+            let sigma = if mu > 0.0 {
+                (mu_aff / mu).clamp(0.0, 1.0).powi(3)
+            } else {
+                0.0
+            };
+            // Corrector.
+            std::mem::swap(&mut self.dt, &mut self.dt_aff);
+            std::mem::swap(&mut self.dlambda, &mut self.dlambda_aff);
+            for i in 0..self.t.len() {
+                self.rc[i] =
+                    self.lambda[i] * self.t[i] + self.dt_aff[i] * self.dlambda_aff[i] - sigma * mu;
+            }
+            self.newton(qp);
+            let alpha = self.step_length();
+            if std::env::var_os("QP_TRACE").is_some() {
+                eprintln!("   alpha_aff {alpha_aff:.3e} sigma {sigma:.3e} alpha {alpha:.3e}");
+            }
+            self.take_step(alpha);
+            self.iterations += 1;
+        }
+    }
+
+    /// The starting point, as Clarabel finds one for a QP: from the
+    /// rolled-out inputs, one Newton step on `f + ½ Σ g_i²` (the system of
+    /// the iterations with `Γ = 1`: every inequality as a quadratic
+    /// penalty) gives `z`, `ζ` and `π`; then `t = −g` and `λ = g` (the
+    /// penalty's multiplier estimate) are each shifted into the interior:
+    /// by `1 − min` where a component is not already above `1e-8`.
+    /// `false` if the system cannot be factorised.
+    fn start(&mut self, qp: &StageQp) -> bool {
+        let (nu, nz) = (self.nu, self.nx + self.nu);
+        self.z[nu..nz].copy_from_slice(&qp.x0);
+        for k in 0..self.horizon {
+            let s = &qp.stages[k];
+            let (head, tail) = self.z.split_at_mut((k + 1) * nz);
+            let next = &mut tail[nu..nz];
+            next.copy_from_slice(&s.offset);
+            for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                next[r] += v * head[k * nz + c];
+            }
+        }
+        let last = self.horizon * nz;
+        self.z[last..last + nu].fill(0.0);
+        self.zeta.fill(0.0);
+        self.pi.fill(0.0);
+        // With `λ = t = 1` and `rc = 2` the Newton system's right-hand side
+        // is `∇f + Σ g_i ∇g_i` (see `newton`).
+        self.t.fill(1.0);
+        self.lambda.fill(1.0);
+        let _ = self.residuals(qp);
+        if !self.factorise(qp) {
+            return false;
+        }
+        self.rc.fill(2.0);
+        self.newton(qp);
+        for (z, d) in self.z.iter_mut().zip(&self.dz) {
+            *z += d;
+        }
+        for (z, d) in self.zeta.iter_mut().zip(&self.dzeta) {
+            *z += d;
+        }
+        self.pi.copy_from_slice(&self.pi_new);
+        self.evaluate_inequalities(qp);
+        for i in 0..self.t.len() {
+            self.t[i] = -self.rp[i];
+            self.lambda[i] = self.rp[i];
+        }
+        shift_interior(&mut self.t);
+        shift_interior(&mut self.lambda);
+        true
+    }
+
+    /// `rp ← g(z, ζ)` (without `t`), and the rows' `aᵀz`, the quads' `w`.
+    fn evaluate_inequalities(&mut self, qp: &StageQp) {
+        let nz = self.nx + self.nu;
+        for (k, s) in qp.stages.iter().enumerate() {
+            let zk = &self.z[k * nz..(k + 1) * nz];
+            let si = &self.index[k];
+            let zeta = &self.zeta[si.zeta..si.zeta + s.penalties.len()];
+            for (r, row) in s.rows.iter().enumerate() {
+                let az = dot(&s.index[row.a.range()], &s.value[row.a.range()], zk);
+                self.row_az[self.row_first[k] + r] = az;
+                let relax = row.slack.map_or(0.0, |(j, c)| c * zeta[j]);
+                let [up, lo] = si.row_sides[r];
+                self.rp[si.first + up] = az - relax - row.hi;
+                self.rp[si.first + lo] = row.lo - az - relax;
+            }
+            for (qi, q) in s.quads.iter().enumerate() {
+                let w = dot(&s.index[q.v.range()], &s.value[q.v.range()], zk) + q.v0;
+                self.quad_w[self.quad_first[k] + qi] = w;
+                let dz = dot(&s.index[q.d.range()], &s.value[q.d.range()], zk);
+                let relax = q.slack.map_or(0.0, |(j, c)| c * zeta[j]);
+                self.rp[si.first + si.quad_pos[qi]] = w * w - q.e - dz - relax;
+            }
+            for (j, &p) in si.slack_pos.iter().enumerate() {
+                self.rp[si.first + p] = -zeta[j];
+            }
+        }
+    }
+
+    /// Residuals at the iterate: `(max |rp|, max |rd| relative, Σλt,
+    /// μ)`; fills `rp`, `rd_z` (without `π`), `rd_zeta`, `rdyn` and the
+    /// objective.
+    fn residuals(&mut self, qp: &StageQp) -> (f64, f64, f64, f64) {
+        let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
+        self.evaluate_inequalities(qp);
+        let mut res_p: f64 = 0.0;
+        for (r, t) in self.rp.iter_mut().zip(&self.t) {
+            *r += t;
+            res_p = res_p.max(r.abs());
+        }
+        let mut scale: f64 = 1.0;
+        let mut objective = 0.0;
+        for (k, s) in qp.stages.iter().enumerate() {
+            let zk = &self.z[k * nz..(k + 1) * nz];
+            let rd = &mut self.rd_z[k * nz..(k + 1) * nz];
+            for i in 0..nz {
+                let hz: f64 = (0..nz).map(|j| s.hessian[j * nz + i] * zk[j]).sum();
+                rd[i] = hz + s.gradient[i];
+                objective += (0.5 * hz + s.gradient[i]) * zk[i];
+                scale = scale.max(hz.abs()).max(s.gradient[i].abs());
+            }
+            let si = &self.index[k];
+            let zeta = &mut self.rd_zeta[si.zeta..si.zeta + s.penalties.len()];
+            for (j, &p) in s.penalties.iter().enumerate() {
+                zeta[j] = p;
+                objective += p * self.zeta[si.zeta + j];
+            }
+            for (i, kind) in si.kinds.iter().enumerate() {
+                let l = self.lambda[si.first + i];
+                match *kind {
+                    Kind::Upper(r) | Kind::Lower(r) => {
+                        let row = &s.rows[r];
+                        let sign = if matches!(kind, Kind::Upper(_)) {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        for (&c, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
+                            rd[c] += sign * l * v;
+                        }
+                        if let Some((j, c)) = row.slack {
+                            zeta[j] -= l * c;
+                        }
+                    }
+                    Kind::Quad(qi) => {
+                        let q = &s.quads[qi];
+                        let w = self.quad_w[self.quad_first[k] + qi];
+                        for (&c, &v) in s.index[q.v.range()].iter().zip(&s.value[q.v.range()]) {
+                            rd[c] += 2.0 * l * w * v;
+                        }
+                        for (&c, &v) in s.index[q.d.range()].iter().zip(&s.value[q.d.range()]) {
+                            rd[c] -= l * v;
+                        }
+                        if let Some((j, c)) = q.slack {
+                            zeta[j] -= l * c;
+                        }
+                    }
+                    Kind::Slack(j) => zeta[j] -= l,
+                }
+            }
+        }
+        self.objective = objective;
+        // Dynamics residuals and the full dual residual with `π`
+        // (`Fᵀπ_{k+1}` on `z_k`, `−π_k` on `x_k`; `x_0` and `u_M` are no
+        // variables).
+        let mut res_d: f64 = 0.0;
+        for k in 0..=self.horizon {
+            let full = &mut self.dz[k * nz..(k + 1) * nz];
+            full.copy_from_slice(&self.rd_z[k * nz..(k + 1) * nz]);
+            if k > 0 {
+                for (f, p) in full[nu..].iter_mut().zip(&self.pi[k * nx..(k + 1) * nx]) {
+                    *f -= p;
+                }
+            }
+            if k < self.horizon {
+                let s = &qp.stages[k];
+                let r = &mut self.rdyn[k * nx..(k + 1) * nx];
+                for i in 0..nx {
+                    r[i] = s.offset[i] - self.z[(k + 1) * nz + nu + i];
+                }
+                for (&(row, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                    r[row] += v * self.z[k * nz + c];
+                    full[c] += v * self.pi[(k + 1) * nx + row];
+                }
+                for &ri in r.iter() {
+                    res_p = res_p.max(ri.abs());
+                }
+            }
+            let vars = match k {
+                0 => &full[..nu],
+                k if k == self.horizon => &full[nu..],
+                _ => &full[..],
+            };
+            res_d = vars.iter().fold(res_d, |m, r| m.max(r.abs()));
+        }
+        let mut zeta_res: f64 = 0.0;
+        for (k, s) in qp.stages.iter().enumerate() {
+            let si = &self.index[k];
+            for (j, &p) in s.penalties.iter().enumerate() {
+                zeta_res = zeta_res.max(self.rd_zeta[si.zeta + j].abs() / p.max(1.0));
+            }
+        }
+        let gap: f64 = self.lambda.iter().zip(&self.t).map(|(l, t)| l * t).sum();
+        let mu = gap / self.t.len().max(1) as f64;
+        (res_p, (res_d / scale).max(zeta_res), gap, mu)
+    }
+
+    /// Builds `H̄` per stage (rows folded in with `Γ = λ/t`, quadratic
+    /// rows' `λ∇²g`, slacks eliminated) and factorises the recursion.
+    /// `false` if no regularisation makes a stage factorisable.
+    fn factorise(&mut self, qp: &StageQp) -> bool {
+        let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
+        for i in 0..self.t.len() {
+            self.gamma[i] = self.lambda[i] / self.t[i];
+        }
+        for (k, s) in qp.stages.iter().enumerate() {
+            let h = &mut self.hbar[k * nz * nz..(k + 1) * nz * nz];
+            h.copy_from_slice(&s.hessian);
+            let si = &self.index[k];
+            for (r, row) in s.rows.iter().enumerate() {
+                let g = side_sum(&self.gamma, si, r);
+                if g != 0.0 {
+                    let (idx, val) = (&s.index[row.a.range()], &s.value[row.a.range()]);
+                    for (&a, &va) in idx.iter().zip(val) {
+                        let col = &mut h[a * nz..(a + 1) * nz];
+                        for (&b, &vb) in idx.iter().zip(val) {
+                            col[b] += g * va * vb;
+                        }
+                    }
+                }
+            }
+            for (qi, q) in s.quads.iter().enumerate() {
+                let p = si.first + si.quad_pos[qi];
+                let (l, g) = (self.lambda[p], self.gamma[p]);
+                let w = self.quad_w[self.quad_first[k] + qi];
+                let (vi, vv) = (&s.index[q.v.range()], &s.value[q.v.range()]);
+                for (&a, &va) in vi.iter().zip(vv) {
+                    for (&b, &vb) in vi.iter().zip(vv) {
+                        h[a * nz + b] += 2.0 * l * va * vb;
+                    }
+                }
+                quad_gradient(
+                    s,
+                    q,
+                    w,
+                    &mut self.scratch,
+                    &mut self.touched,
+                    &mut self.mark,
+                );
+                dense::rank1_on(h, nz, &self.touched, &self.scratch, g);
+                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+            }
+            // Eliminate each slack.
+            for j in 0..s.penalties.len() {
+                let mut pivot = self.gamma[si.first + si.slack_pos[j]];
+                for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
+                    let row = &s.rows[r];
+                    let c = row.slack.expect("listed under its slack").1;
+                    let [up, lo] = si.row_sides[r];
+                    let (gu, gl) = (side(&self.gamma, si, up), side(&self.gamma, si, lo));
+                    pivot += (gu + gl) * c * c;
+                    let coupling = c * (gl - gu);
+                    for (&a, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
+                        self.scratch[a] += coupling * v;
+                        touch(a, &mut self.touched, &mut self.mark);
+                    }
+                }
+                for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
+                    let q = &s.quads[qi];
+                    let c = q.slack.expect("listed under its slack").1;
+                    let g = self.gamma[si.first + si.quad_pos[qi]];
+                    pivot += g * c * c;
+                    let w = self.quad_w[self.quad_first[k] + qi];
+                    add_quad_gradient(
+                        s,
+                        q,
+                        w,
+                        -g * c,
+                        &mut self.scratch,
+                        &mut self.touched,
+                        &mut self.mark,
+                    );
+                }
+                self.zeta_pivot[si.zeta + j] = pivot;
+                dense::rank1_on(h, nz, &self.touched, &self.scratch, -1.0 / pivot);
+                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+            }
+        }
+        // Backward recursion.
+        for k in (0..=self.horizon).rev() {
+            let h = &mut self.hbar[k * nz * nz..(k + 1) * nz * nz];
+            if k == self.horizon {
+                let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
+                for j in 0..nx {
+                    for i in 0..nx {
+                        p[j * nx + i] = h[(nu + j) * nz + nu + i];
+                    }
+                }
+                continue;
+            }
+            let s = &qp.stages[k];
+            let p_next = &self.cost_to_go[(k + 1) * nx * nx..(k + 2) * nx * nx];
+            self.pf.fill(0.0);
+            for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                let (src, dst) = (
+                    &p_next[r * nx..(r + 1) * nx],
+                    &mut self.pf[c * nx..(c + 1) * nx],
+                );
+                for (d, &p) in dst.iter_mut().zip(src) {
+                    *d += v * p;
+                }
+            }
+            // `H̃ = H̄ + Fᵀ (P F)`: row `c` of `H̃` gains `v` times row `r` of `PF`.
+            for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                for col in 0..nz {
+                    h[col * nz + c] += v * self.pf[col * nx + r];
+                }
+            }
+            let l = &mut self.chol[k * nu * nu..(k + 1) * nu * nu];
+            let diag = (0..nu).fold(0.0_f64, |m, i| m.max(h[i * nz + i].abs()));
+            let mut factored = false;
+            for shift in REGULARISATION {
+                for j in 0..nu {
+                    l[j * nu..(j + 1) * nu].copy_from_slice(&h[j * nz..j * nz + nu]);
+                }
+                if dense::cholesky(l, nu, nu, shift * diag.max(1.0)) {
+                    factored = true;
+                    break;
+                }
+            }
+            if !factored {
+                return false;
+            }
+            if k == 0 {
+                continue;
+            }
+            // `M = L⁻¹ H̃_ux`, `P = H̃_xx − MᵀM`.
+            let gain = &mut self.gain[k * nu * nx..(k + 1) * nu * nx];
+            for j in 0..nx {
+                let col = &mut gain[j * nu..(j + 1) * nu];
+                col.copy_from_slice(&h[(nu + j) * nz..(nu + j) * nz + nu]);
+                dense::solve_lower(l, nu, nu, col);
+            }
+            let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
+            for j in 0..nx {
+                for i in j..nx {
+                    let mm: f64 = (0..nu).map(|a| gain[i * nu + a] * gain[j * nu + a]).sum();
+                    let v = h[(nu + j) * nz + nu + i] - mm;
+                    p[j * nx + i] = v;
+                    p[i * nx + j] = v;
+                }
+            }
+        }
+        true
+    }
+
+    /// The Newton step for the complementarity targets `rc` with the
+    /// current factorisation: fills `dz`, `dzeta`, `dt`, `dlambda`,
+    /// `pi_new`.
+    fn newton(&mut self, qp: &StageQp) {
+        let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
+        for i in 0..self.t.len() {
+            self.rhs[i] = (self.lambda[i] * self.rp[i] - self.rc[i]) / self.t[i];
+        }
+        // Gradient of every stage, slacks eliminated.
+        for (k, s) in qp.stages.iter().enumerate() {
+            let si = &self.index[k];
+            let quad_w = &self.quad_w[self.quad_first[k]..];
+            let g = &mut self.gbar[k * nz..(k + 1) * nz];
+            g.copy_from_slice(&self.rd_z[k * nz..(k + 1) * nz]);
+            let zg = &mut self.zeta_grad[si.zeta..si.zeta + s.penalties.len()];
+            zg.copy_from_slice(&self.rd_zeta[si.zeta..si.zeta + s.penalties.len()]);
+            for (i, kind) in si.kinds.iter().enumerate() {
+                let gm = self.rhs[si.first + i];
+                match *kind {
+                    Kind::Upper(r) | Kind::Lower(r) => {
+                        let row = &s.rows[r];
+                        let sign = if matches!(kind, Kind::Upper(_)) {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        axpy_sparse(
+                            &s.index[row.a.range()],
+                            &s.value[row.a.range()],
+                            sign * gm,
+                            g,
+                        );
+                        if let Some((j, c)) = row.slack {
+                            zg[j] -= gm * c;
+                        }
+                    }
+                    Kind::Quad(qi) => {
+                        let q = &s.quads[qi];
+                        let w = quad_w[qi];
+                        axpy_sparse(
+                            &s.index[q.v.range()],
+                            &s.value[q.v.range()],
+                            2.0 * w * gm,
+                            g,
+                        );
+                        axpy_sparse(&s.index[q.d.range()], &s.value[q.d.range()], -gm, g);
+                        if let Some((j, c)) = q.slack {
+                            zg[j] -= gm * c;
+                        }
+                    }
+                    Kind::Slack(j) => zg[j] -= gm,
+                }
+            }
+            for j in 0..s.penalties.len() {
+                let f = -zg[j] / self.zeta_pivot[si.zeta + j];
+                coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
+                    axpy_sparse(idx, val, f * scale, g)
+                });
+            }
+        }
+        // Backward vector pass.
+        for k in (0..=self.horizon).rev() {
+            if k == self.horizon {
+                let p = &mut self.cost_grad[k * nx..(k + 1) * nx];
+                p.copy_from_slice(&self.gbar[k * nz + nu..(k + 1) * nz]);
+                continue;
+            }
+            let s = &qp.stages[k];
+            // `s = P_{k+1} d_k + p_{k+1}`.
+            let p_next = &self.cost_to_go[(k + 1) * nx * nx..(k + 2) * nx * nx];
+            let d = &self.rdyn[k * nx..(k + 1) * nx];
+            for i in 0..nx {
+                let mut v = self.cost_grad[(k + 1) * nx + i];
+                for j in 0..nx {
+                    v += p_next[j * nx + i] * d[j];
+                }
+                self.scratch[i] = v;
+            }
+            let g = &mut self.gbar[k * nz..(k + 1) * nz];
+            for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                g[c] += v * self.scratch[r];
+            }
+            self.scratch[..nx].fill(0.0);
+            let l = &self.chol[k * nu * nu..(k + 1) * nu * nu];
+            let lg = &mut self.lg[k * nu..(k + 1) * nu];
+            lg.copy_from_slice(&g[..nu]);
+            dense::solve_lower(l, nu, nu, lg);
+            if k > 0 {
+                let gain = &self.gain[k * nu * nx..(k + 1) * nu * nx];
+                let p = &mut self.cost_grad[k * nx..(k + 1) * nx];
+                for j in 0..nx {
+                    let mg: f64 = (0..nu).map(|a| gain[j * nu + a] * lg[a]).sum();
+                    p[j] = g[nu + j] - mg;
+                }
+            }
+        }
+        // Forward pass.
+        self.dz.fill(0.0);
+        for k in 0..=self.horizon {
+            if k < self.horizon {
+                let l = &self.chol[k * nu * nu..(k + 1) * nu * nu];
+                let (head, tail) = self.dz.split_at_mut(k * nz + nu);
+                let du = &mut head[k * nz..k * nz + nu];
+                let dx = &tail[..nx];
+                du.copy_from_slice(&self.lg[k * nu..(k + 1) * nu]);
+                if k > 0 {
+                    let gain = &self.gain[k * nu * nx..(k + 1) * nu * nx];
+                    for (j, &x) in dx.iter().enumerate() {
+                        for a in 0..nu {
+                            du[a] += gain[j * nu + a] * x;
+                        }
+                    }
+                }
+                dense::solve_lower_transposed(l, nu, nu, du);
+                for v in du.iter_mut() {
+                    *v = -*v;
+                }
+                let s = &qp.stages[k];
+                let (head, tail) = self.dz.split_at_mut((k + 1) * nz);
+                let next = &mut tail[nu..nz];
+                next.copy_from_slice(&self.rdyn[k * nx..(k + 1) * nx]);
+                for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
+                    next[r] += v * head[k * nz + c];
+                }
+            }
+            if k > 0 {
+                let p = &self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
+                let dx = &self.dz[k * nz + nu..(k + 1) * nz];
+                for i in 0..nx {
+                    let px: f64 = (0..nx).map(|j| p[j * nx + i] * dx[j]).sum();
+                    self.pi_new[k * nx + i] = px + self.cost_grad[k * nx + i];
+                }
+            }
+        }
+        // Slacks, then `Δt` and `Δλ`.
+        for (k, s) in qp.stages.iter().enumerate() {
+            let si = &self.index[k];
+            let dzk = &self.dz[k * nz..(k + 1) * nz];
+            let quad_w = &self.quad_w[self.quad_first[k]..];
+            for j in 0..s.penalties.len() {
+                let mut wdz = 0.0;
+                coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
+                    wdz += scale * dot(idx, val, dzk)
+                });
+                self.dzeta[si.zeta + j] =
+                    -(self.zeta_grad[si.zeta + j] + wdz) / self.zeta_pivot[si.zeta + j];
+            }
+            let dzeta = &self.dzeta[si.zeta..si.zeta + s.penalties.len()];
+            for (i, kind) in si.kinds.iter().enumerate() {
+                let grad_step = match *kind {
+                    Kind::Upper(r) | Kind::Lower(r) => {
+                        let row = &s.rows[r];
+                        let sign = if matches!(kind, Kind::Upper(_)) {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
+                        sign * dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk) - relax
+                    }
+                    Kind::Quad(qi) => {
+                        let q = &s.quads[qi];
+                        let w = self.quad_w[self.quad_first[k] + qi];
+                        let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
+                        2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
+                            - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
+                            - relax
+                    }
+                    Kind::Slack(j) => -dzeta[j],
+                };
+                let p = si.first + i;
+                self.dt[p] = -self.rp[p] - grad_step;
+                self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) / self.t[p];
+            }
+        }
+    }
+
+    /// The largest step in `(0, 1]` that keeps `t` and `λ` positive,
+    /// times [`STEP_FRACTION`].
+    fn step_length(&self) -> f64 {
+        let mut alpha: f64 = 1.0;
+        for i in 0..self.t.len() {
+            if self.dt[i] < 0.0 {
+                alpha = alpha.min(-self.t[i] / self.dt[i]);
+            }
+            if self.dlambda[i] < 0.0 {
+                alpha = alpha.min(-self.lambda[i] / self.dlambda[i]);
+            }
+        }
+        (STEP_FRACTION * alpha).min(1.0)
+    }
+
+    fn take_step(&mut self, alpha: f64) {
+        for (z, d) in self.z.iter_mut().zip(&self.dz) {
+            *z += alpha * d;
+        }
+        for (z, d) in self.zeta.iter_mut().zip(&self.dzeta) {
+            *z += alpha * d;
+        }
+        for (t, d) in self.t.iter_mut().zip(&self.dt) {
+            *t += alpha * d;
+        }
+        for (l, d) in self.lambda.iter_mut().zip(&self.dlambda) {
+            *l += alpha * d;
+        }
+        for (p, n) in self.pi.iter_mut().zip(&self.pi_new) {
+            *p += alpha * (n - *p);
+        }
+    }
+}
+
+/// Calls `f(pattern, values, scale)` for every term of slack `j`'s
+/// coupling vector `Σ Γ ∇_z g ∇_ζ g` in a stage (`scale` times the sparse
+/// vector); `quad_w` holds the stage's quadratic rows' `vᵀz + v0`.
+fn coupling(
+    si: &StageIndex,
+    s: &Stage,
+    gamma: &[f64],
+    quad_w: &[f64],
+    j: usize,
+    mut f: impl FnMut(&[usize], &[f64], f64),
+) {
+    for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
+        let row = &s.rows[r];
+        let c = row.slack.expect("listed under its slack").1;
+        let [up, lo] = si.row_sides[r];
+        let scale = c * (gamma[si.first + lo] - gamma[si.first + up]);
+        f(&s.index[row.a.range()], &s.value[row.a.range()], scale);
+    }
+    for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
+        let q = &s.quads[qi];
+        let c = q.slack.expect("listed under its slack").1;
+        let g = gamma[si.first + si.quad_pos[qi]];
+        f(
+            &s.index[q.v.range()],
+            &s.value[q.v.range()],
+            -g * c * 2.0 * quad_w[qi],
+        );
+        f(&s.index[q.d.range()], &s.value[q.d.range()], g * c);
+    }
+}
+
+/// Shifts `v` by `1 − min v` unless every component is above `1e-8`.
+fn shift_interior(v: &mut [f64]) {
+    let min = v.iter().fold(f64::INFINITY, |m, &x| m.min(x));
+    if min <= 1e-8 {
+        for x in v.iter_mut() {
+            *x += 1.0 - min;
+        }
+    }
+}
+
+/// `aᵀx` for sparse `a`.
+fn dot(idx: &[usize], val: &[f64], x: &[f64]) -> f64 {
+    idx.iter().zip(val).map(|(&i, &v)| v * x[i]).sum()
+}
+
+/// `y ← y + s·a` for sparse `a`.
+fn axpy_sparse(idx: &[usize], val: &[f64], s: f64, y: &mut [f64]) {
+    for (&i, &v) in idx.iter().zip(val) {
+        y[i] += s * v;
+    }
+}
+
+fn side(gamma: &[f64], si: &StageIndex, pos: usize) -> f64 {
+    gamma[si.first + pos]
+}
+
+fn side_sum(gamma: &[f64], si: &StageIndex, r: usize) -> f64 {
+    let [up, lo] = si.row_sides[r];
+    side(gamma, si, up) + side(gamma, si, lo)
+}
+
+fn touch(i: usize, touched: &mut Vec<usize>, mark: &mut [bool]) {
+    if !mark[i] {
+        mark[i] = true;
+        touched.push(i);
+    }
+}
+
+fn clear(scratch: &mut [f64], touched: &mut Vec<usize>, mark: &mut [bool]) {
+    for &i in touched.iter() {
+        scratch[i] = 0.0;
+        mark[i] = false;
+    }
+    touched.clear();
+}
+
+/// `scratch ← ∇_z g = 2w v − d` of a quadratic row (on the touched list).
+fn quad_gradient(
+    s: &Stage,
+    q: &Quad,
+    w: f64,
+    scratch: &mut [f64],
+    touched: &mut Vec<usize>,
+    mark: &mut [bool],
+) {
+    add_quad_gradient(s, q, w, 1.0, scratch, touched, mark);
+}
+
+/// `scratch ← scratch + f·∇_z g` of a quadratic row.
+fn add_quad_gradient(
+    s: &Stage,
+    q: &Quad,
+    w: f64,
+    f: f64,
+    scratch: &mut [f64],
+    touched: &mut Vec<usize>,
+    mark: &mut [bool],
+) {
+    for (&i, &v) in s.index[q.v.range()].iter().zip(&s.value[q.v.range()]) {
+        scratch[i] += f * 2.0 * w * v;
+        touch(i, touched, mark);
+    }
+    for (&i, &v) in s.index[q.d.range()].iter().zip(&s.value[q.d.range()]) {
+        scratch[i] -= f * v;
+        touch(i, touched, mark);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stage_qp::Builder;
+
+    /// Solves `a x = b` (dense, row-major `n × n`) by Gaussian elimination
+    /// with partial pivoting.
+    fn dense_solve(mut a: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
+                .unwrap();
+            for j in 0..n {
+                a.swap(c * n + j, p * n + j);
+            }
+            b.swap(c, p);
+            for r in c + 1..n {
+                let f = a[r * n + c] / a[c * n + c];
+                for j in c..n {
+                    a[r * n + j] -= f * a[c * n + j];
+                }
+                b[r] -= f * b[c];
+            }
+        }
+        for c in (0..n).rev() {
+            let s: f64 = (c + 1..n).map(|j| a[c * n + j] * b[j]).sum();
+            b[c] = (b[c] - s) / a[c * n + c];
+        }
+        b
+    }
+
+    /// A small QP with every kind of row: two stages of a 1-DoF double
+    /// integrator with memory, soft bounds sharing a slack, a hard input
+    /// box, a quadratic row with a slack, dense stage costs.
+    fn small_qp() -> StageQp {
+        let (n, m) = (2, 3);
+        let (nx, nu) = (3 * n, n);
+        let mut b = Builder::new(m, nx, nu);
+        let mut e = Vec::new();
+        for k in 0..m {
+            for i in 0..n {
+                for (r, c) in [
+                    (i, nu + i),
+                    (i, nu + n + i),
+                    (i, i),
+                    (n + i, nu + n + i),
+                    (n + i, i),
+                    (2 * n + i, i),
+                ] {
+                    e.push((k, b.dynamics_entry(k, r, c)));
+                }
+            }
+        }
+        let mut rows = Vec::new();
+        let mut quads = Vec::new();
+        for k in 0..=m {
+            if k < m {
+                rows.push(b.row(k, &[0], None));
+                rows.push(b.row(k, &[1], None));
+            }
+            if k > 0 {
+                let xi = b.slack(k, 50.0);
+                rows.push(b.row(k, &[nu, nu + 1, nu + n], Some((xi, 0.5))));
+                rows.push(b.row(k, &[nu + n + 1, 1 + 2 * n], Some((xi, 0.3))));
+                if k == m {
+                    quads.push(b.quad(k, &[nu + n, nu + n + 1], &[nu, nu + 1], Some((xi, 0.4))));
+                }
+            }
+        }
+        let mut qp = b.build();
+        for (idx, &(k, pos)) in e.iter().enumerate() {
+            let h = 0.1 * (1 + k) as f64;
+            let v = [1.0, h, 0.5 * h * h, 1.0, h, 1.0][idx % 6];
+            qp.dynamics_mut(k).0[pos] = v;
+        }
+        for (i, &r) in rows.iter().enumerate() {
+            let (a, lo, hi) = qp.row_mut(r);
+            for (j, v) in a.iter_mut().enumerate() {
+                *v = 1.0 + 0.3 * j as f64 - 0.2 * i as f64;
+            }
+            (*lo, *hi) = (-0.5 - 0.1 * i as f64, 0.4 + 0.05 * i as f64);
+        }
+        for &id in &quads {
+            let q = qp.quad_mut(id);
+            q.v.copy_from_slice(&[0.7, -0.2]);
+            q.d.copy_from_slice(&[-1.0, 0.5]);
+            *q.v0 = 0.1;
+            *q.e = 0.3;
+        }
+        for k in 0..=m {
+            let a: Vec<(usize, f64)> = (0..nu + nx)
+                .filter(|&i| (k < m || i >= nu) && (k > 0 || i < nu))
+                .map(|i| (i, 0.5 + ((i * 7 + k * 3) % 5) as f64 * 0.3))
+                .collect();
+            qp.add_square(k, &a, 0.8, 1.5);
+            for &(i, _) in &a {
+                qp.add_square(k, &[(i, 1.0)], 0.1 * i as f64, 0.2);
+            }
+        }
+        qp.x0_mut()
+            .copy_from_slice(&[0.3, -0.2, 0.5, 0.1, 0.2, -0.4]);
+        qp
+    }
+
+    /// The structured Newton step (predictor and a corrector, at an
+    /// interior iterate after a few iterations) equals the solution of the
+    /// full KKT system of the same iterate, assembled densely here from
+    /// the description: every variable (`u`, `x`, `ζ`), the rows folded in
+    /// with `Γ`, the quadratic rows' curvature, and the dynamics with their
+    /// multipliers.
+    #[test]
+    fn newton_step_matches_dense_kkt() {
+        let qp = small_qp();
+        let mut s = RiccatiSolver::new(
+            &qp,
+            Settings {
+                max_iterations: 3,
+                ..Settings::default()
+            },
+        );
+        let _ = s.solve(&qp, None);
+        let (nx, nu, nz, m) = (s.nx, s.nu, nx_nz(&s), s.horizon);
+        let _ = s.residuals(&qp);
+        assert!(s.factorise(&qp));
+        for i in 0..s.t.len() {
+            s.rc[i] = s.lambda[i] * s.t[i] - 0.3 * s.lambda[i] * s.t[i];
+        }
+        s.newton(&qp);
+        // Dense: variables w = (z_k without x_0 and u_M, all ζ), then π.
+        let mut var = vec![vec![usize::MAX; nz]; m + 1];
+        let mut count = 0;
+        for (k, row) in var.iter_mut().enumerate() {
+            for (i, v) in row.iter_mut().enumerate() {
+                if (k == 0 && i >= nu) || (k == m && i < nu) {
+                    continue;
+                }
+                *v = count;
+                count += 1;
+            }
+        }
+        let zeta0 = count;
+        let nv = count + s.zeta.len();
+        let neq = m * nx;
+        let dim = nv + neq;
+        let mut kkt = vec![0.0; dim * dim];
+        let mut rhs = vec![0.0; dim];
+        let gamma: Vec<f64> = (0..s.t.len()).map(|i| s.lambda[i] / s.t[i]).collect();
+        for k in 0..=m {
+            let st = &qp.stages[k];
+            let si = &s.index[k];
+            for i in 0..nz {
+                if var[k][i] == usize::MAX {
+                    continue;
+                }
+                rhs[var[k][i]] -= s.rd_z[k * nz + i];
+                for j in 0..nz {
+                    if var[k][j] != usize::MAX {
+                        kkt[var[k][i] * dim + var[k][j]] += st.hessian[j * nz + i];
+                    }
+                }
+            }
+            for j in 0..st.penalties.len() {
+                rhs[zeta0 + si.zeta + j] -= s.rd_zeta[si.zeta + j];
+            }
+            // Every inequality as a dense gradient over w.
+            for (p, kind) in si.kinds.iter().enumerate() {
+                let mut grad = vec![0.0; nv];
+                let mut curvature: Option<(Vec<f64>, f64)> = None;
+                let put = |grad: &mut Vec<f64>, i: usize, v: f64| {
+                    if var[k][i] != usize::MAX {
+                        grad[var[k][i]] += v;
+                    }
+                };
+                match *kind {
+                    Kind::Upper(r) | Kind::Lower(r) => {
+                        let row = &st.rows[r];
+                        let sign = if matches!(kind, Kind::Upper(_)) {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        for (&i, &v) in st.index[row.a.range()].iter().zip(&st.value[row.a.range()])
+                        {
+                            put(&mut grad, i, sign * v);
+                        }
+                        if let Some((j, c)) = row.slack {
+                            grad[zeta0 + si.zeta + j] -= c;
+                        }
+                    }
+                    Kind::Quad(qi) => {
+                        let q = &st.quads[qi];
+                        let w = s.quad_w[s.quad_first[k] + qi];
+                        let mut v = vec![0.0; nv];
+                        for (&i, &val) in st.index[q.v.range()].iter().zip(&st.value[q.v.range()]) {
+                            put(&mut grad, i, 2.0 * w * val);
+                            put(&mut v, i, val);
+                        }
+                        for (&i, &val) in st.index[q.d.range()].iter().zip(&st.value[q.d.range()]) {
+                            put(&mut grad, i, -val);
+                        }
+                        if let Some((j, c)) = q.slack {
+                            grad[zeta0 + si.zeta + j] -= c;
+                        }
+                        curvature = Some((v, 2.0 * s.lambda[si.first + p]));
+                    }
+                    Kind::Slack(j) => grad[zeta0 + si.zeta + j] -= 1.0,
+                }
+                let at = si.first + p;
+                let gm = (s.lambda[at] * s.rp[at] - s.rc[at]) / s.t[at];
+                for a in 0..nv {
+                    rhs[a] -= gm * grad[a];
+                    for b in 0..nv {
+                        kkt[a * dim + b] += gamma[at] * grad[a] * grad[b];
+                    }
+                }
+                if let Some((v, l)) = curvature {
+                    for a in 0..nv {
+                        for b in 0..nv {
+                            kkt[a * dim + b] += l * v[a] * v[b];
+                        }
+                    }
+                }
+            }
+            // Dynamics `F z_k + b − x_{k+1} = 0`, multiplier π_{k+1}.
+            if k < m {
+                for (&(r, c), &v) in st.dyn_index.iter().zip(&st.dyn_value) {
+                    if var[k][c] != usize::MAX {
+                        let e = nv + k * nx + r;
+                        kkt[e * dim + var[k][c]] += v;
+                        kkt[var[k][c] * dim + e] += v;
+                    }
+                }
+                for r in 0..nx {
+                    let e = nv + k * nx + r;
+                    let x = var[k + 1][nu + r];
+                    kkt[e * dim + x] -= 1.0;
+                    kkt[x * dim + e] -= 1.0;
+                    rhs[e] = -s.rdyn[k * nx + r];
+                }
+            }
+        }
+        let sol = dense_solve(kkt, rhs);
+        let mut worst: f64 = 0.0;
+        for k in 0..=m {
+            for i in 0..nz {
+                if var[k][i] != usize::MAX {
+                    worst = worst.max((sol[var[k][i]] - s.dz[k * nz + i]).abs());
+                }
+            }
+            if k > 0 {
+                for r in 0..nx {
+                    worst = worst.max((sol[nv + (k - 1) * nx + r] - s.pi_new[k * nx + r]).abs());
+                }
+            }
+        }
+        for j in 0..s.zeta.len() {
+            worst = worst.max((sol[zeta0 + j] - s.dzeta[j]).abs());
+        }
+        assert!(worst < 1e-9, "structured vs dense KKT step: {worst:e}");
+    }
+
+    /// The small QP solves.
+    #[test]
+    fn small_qp_solves() {
+        let qp = small_qp();
+        let mut s = RiccatiSolver::new(&qp, Settings::default());
+        assert_eq!(s.solve(&qp, None), Outcome::Solved);
+    }
+
+    fn nx_nz(s: &RiccatiSolver) -> usize {
+        s.nx + s.nu
+    }
+}
