@@ -344,6 +344,13 @@ pub struct ControllerArgs {
     )
     .map(|v| v.parse::<mpc::CueObjective>().expect("a listed objective")))]
     pub objective: Option<mpc::CueObjective>,
+    /// The QP solver: clarabel (the default, the reference) or riccati
+    /// (the structured interior-point solver; physical objective).
+    #[arg(long, value_parser = PossibleValuesParser::new(
+        <mpc::Solver as strum::VariantNames>::VARIANTS,
+    )
+    .map(|v| v.parse::<mpc::Solver>().expect("a listed solver")))]
+    pub solver: Option<mpc::Solver>,
 }
 
 impl ControllerArgs {
@@ -365,6 +372,9 @@ impl ControllerArgs {
         }
         if let Some(objective) = self.objective {
             b = b.objective(objective);
+        }
+        if let Some(solver) = self.solver {
+            b = b.solver(solver);
         }
         if !self.weight.is_empty() {
             let mut weights = b.clone().build()?.weights().clone();

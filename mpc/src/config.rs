@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::error::Error;
 use crate::grid::Blocking;
-use crate::settings::{CueObjective, SettingsBuilder, UnknownWeight, Weight, Weights};
+use crate::settings::{CueObjective, SettingsBuilder, Solver, UnknownWeight, Weight, Weights};
 use strum::VariantNames;
 
 #[derive(Deserialize)]
@@ -36,6 +36,7 @@ struct RawMpc {
     solver_tolerance: Option<Spanned<f64>>,
     iterative_refinement: Option<Spanned<bool>>,
     objective: Option<Spanned<String>>,
+    solver: Option<Spanned<String>>,
 }
 
 /// A weight: one number, or three per body axis.
@@ -77,6 +78,7 @@ impl SettingsBuilder {
     /// false_rotation_limit = 3.0    # °/s
     /// solver_tolerance = 1e-7
     /// objective = "physical"        # physical | perceived
+    /// solver = "clarabel"           # clarabel | riccati
     ///
     /// [mpc.weights]
     /// specific_force = [20, 20, 10]
@@ -173,6 +175,18 @@ impl SettingsBuilder {
             })?;
             spans.take("objective", Some(objective));
             b = b.objective(parsed);
+        }
+        if let Some(solver) = m.solver {
+            let parsed: Solver = solver.get_ref().parse().map_err(|_| {
+                let message = format!(
+                    "unknown solver `{}`, expected one of: {}",
+                    solver.get_ref(),
+                    Solver::VARIANTS.join(", ")
+                );
+                ConfigError::at(file, text, solver.span().start, "mpc.solver", message)
+            })?;
+            spans.take("solver", Some(solver));
+            b = b.solver(parsed);
         }
         match b.clone().build() {
             Ok(_) => Ok(b),

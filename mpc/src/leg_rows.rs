@@ -147,8 +147,7 @@ pub(crate) trait Variables {
 pub(crate) struct LegRows {
     bounds: LegBounds,
     horizon: usize,
-    jac_rows: Vec<usize>,
-    jac_cols: Vec<usize>,
+    lin: LegLinearisation,
     /// First of the `STAGE_ROWS` nonnegative rows of every stage.
     first_row: usize,
     /// First row of the terminal cones (`3·CONES` rows).
@@ -163,10 +162,114 @@ pub(crate) struct LegRows {
     /// lower): `J` in rows 0 and 2 (on `q_M`), `J` and `K` in row 1 (on
     /// `qd_M`, `q_M`).
     cone_pos: Vec<[usize; 8]>,
-    /// Scratch: `J` at the current node, and at the difference points of
-    /// `K`.
-    jac: Vec<f64>,
+}
+
+/// The legs at one node of a plan, linearised: their lengths, speeds and
+/// accelerations there, and `J q̄`, `J ū`, `K q̄` per leg (`J` and `K` in
+/// [`LegLinearisation::jac`] and [`LegLinearisation::k_jac`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LegNode {
+    pub out: LegOutputs,
+    pub jq: [f64; LEGS],
+    pub ju: [f64; LEGS],
+    pub kq: [f64; LEGS],
+}
+
+/// Linearises the legs node by node along a plan (see the module docs):
+/// `J` and `K = dJ/dt` on the legs' pattern, allocation-free after `new`.
+pub(crate) struct LegLinearisation {
+    pub jac_rows: Vec<usize>,
+    pub jac_cols: Vec<usize>,
+    /// `J` at the last node.
+    pub jac: Vec<f64>,
+    /// `K` at the last node (zero at node 0, where the state is data).
+    pub k_jac: Vec<f64>,
     scratch: Vec<f64>,
+}
+
+impl LegLinearisation {
+    /// For the pattern of `legs`.
+    pub fn new(legs: &dyn Legs) -> Self {
+        let nnz = legs.leg_jacobian_rows().len();
+        LegLinearisation {
+            jac_rows: legs.leg_jacobian_rows().to_vec(),
+            jac_cols: legs.leg_jacobian_cols().to_vec(),
+            jac: vec![0.0; nnz],
+            k_jac: vec![0.0; nnz],
+            scratch: vec![0.0; nnz],
+        }
+    }
+
+    /// The legs at `node` of `traj` (inputs of `0..horizon`, zero at the
+    /// last node).
+    pub fn node(
+        &mut self,
+        legs: &dyn Legs,
+        traj: &Trajectory,
+        node: usize,
+        horizon: usize,
+    ) -> LegNode {
+        let (q, qd) = (traj.q(node), traj.qd(node));
+        let n = q.len();
+        let zeros = [0.0; MAX_DOF];
+        let u = if node < horizon {
+            traj.qdd(node)
+        } else {
+            &zeros[..n]
+        };
+        let mut at = LegNode::default();
+        legs.eval_legs(q, qd, u, &mut at.out, &mut self.jac);
+        for e in 0..self.jac.len() {
+            let (j, i) = (self.jac_rows[e], self.jac_cols[e]);
+            at.jq[j] += self.jac[e] * q[i];
+            at.ju[j] += self.jac[e] * u[i];
+        }
+        if node > 0 {
+            let mut k_jac = std::mem::take(&mut self.k_jac);
+            self.velocity_gradient(legs, q, qd, &mut k_jac);
+            self.k_jac = k_jac;
+            for e in 0..self.jac.len() {
+                at.kq[self.jac_rows[e]] += self.k_jac[e] * q[self.jac_cols[e]];
+            }
+        } else {
+            self.k_jac.fill(0.0);
+        }
+        at
+    }
+
+    /// `K = ∂(J(q) qd)/∂q` at `(q, qd)` on the pattern of `J`: the
+    /// derivative of `J` along `qd` (see the module doc), by a central
+    /// difference over the step `±ε qd` (two leg evaluations; zero at rest).
+    fn velocity_gradient(&mut self, legs: &dyn Legs, q: &[f64], qd: &[f64], k_jac: &mut [f64]) {
+        let n = q.len();
+        let speed = qd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if speed == 0.0 {
+            k_jac.fill(0.0);
+            return;
+        }
+        // A step of `K_STEP` in the fastest DoF (m or rad): truncation
+        // error `O(ε²)` of `J`'s third derivatives, rounding `O(1e-16/ε)`.
+        let eps = K_STEP / speed;
+        let zeros = [0.0; MAX_DOF];
+        let mut out = LegOutputs::default();
+        let (mut plus, mut minus) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+        for i in 0..n {
+            plus[i] = q[i] + eps * qd[i];
+            minus[i] = q[i] - eps * qd[i];
+        }
+        legs.eval_legs(&plus[..n], &zeros[..n], &zeros[..n], &mut out, k_jac);
+        legs.eval_legs(
+            &minus[..n],
+            &zeros[..n],
+            &zeros[..n],
+            &mut out,
+            &mut self.scratch,
+        );
+        let scale = 0.5 / eps;
+        for (k, &m) in k_jac.iter_mut().zip(&self.scratch) {
+            *k = (*k - m) * scale;
+        }
+    }
 }
 
 impl LegRows {
@@ -182,10 +285,8 @@ impl LegRows {
         b: &mut Vec<f64>,
     ) -> Self {
         let bounds = LegBounds::new(legs.leg_limits(), dt);
-        let (jac_rows, jac_cols) = (
-            legs.leg_jacobian_rows().to_vec(),
-            legs.leg_jacobian_cols().to_vec(),
-        );
+        let lin = LegLinearisation::new(legs);
+        let (jac_rows, jac_cols) = (&lin.jac_rows, &lin.jac_cols);
         let nnz = jac_rows.len();
         let (sl, sv, sa) = bounds.scale;
         let first_row = b.len();
@@ -224,10 +325,7 @@ impl LegRows {
         LegRows {
             bounds,
             horizon,
-            jac: vec![0.0; nnz],
-            scratch: vec![0.0; nnz],
-            jac_rows,
-            jac_cols,
+            lin,
             first_row,
             cone_row: 0,
             stage_pos,
@@ -247,8 +345,8 @@ impl LegRows {
             a.push(row, eta, -sl);
             a.push(row + 2, eta, -sl);
         }
-        for e in 0..self.jac_rows.len() {
-            let (j, i) = (self.jac_rows[e], self.jac_cols[e]);
+        for e in 0..self.lin.jac_rows.len() {
+            let (j, i) = (self.lin.jac_rows[e], self.lin.jac_cols[e]);
             let slots = &mut self.cone_pos[e];
             for side in 0..2 {
                 let row = self.cone_row + 3 * (2 * j + side);
@@ -277,39 +375,16 @@ impl LegRows {
     /// Linearises every row along `traj` (nodes `0..=M`, inputs `0..M`):
     /// writes `J` and `K` into `a_nz` and the offsets into `b`.
     pub fn update(&mut self, legs: &dyn Legs, traj: &Trajectory, a_nz: &mut [f64], b: &mut [f64]) {
-        let nnz = self.jac_rows.len();
+        let nnz = self.lin.jac_rows.len();
         let (lo, hi) = self.bounds.length;
         let (v_max, a_max, brake) = (
             self.bounds.velocity,
             self.bounds.acceleration,
             self.bounds.brake,
         );
-        let mut out = LegOutputs::default();
-        let zeros = [0.0; MAX_DOF];
-        // `K` per pattern entry.
-        let mut k_jac = [0.0; LEGS * MAX_DOF];
         for node in 0..=self.horizon {
-            let (q, qd) = (traj.q(node), traj.qd(node));
-            let n = q.len();
-            let u = if node < self.horizon {
-                traj.qdd(node)
-            } else {
-                &zeros[..n]
-            };
-            legs.eval_legs(q, qd, u, &mut out, &mut self.jac);
-            // `J q̄`, `J ū` and `K q̄` per leg.
-            let (mut jq, mut ju, mut kq) = ([0.0; LEGS], [0.0; LEGS], [0.0; LEGS]);
-            for e in 0..nnz {
-                let (j, i) = (self.jac_rows[e], self.jac_cols[e]);
-                jq[j] += self.jac[e] * q[i];
-                ju[j] += self.jac[e] * u[i];
-            }
-            if node > 0 {
-                self.velocity_gradient(legs, q, qd, &mut k_jac[..nnz]);
-                for e in 0..nnz {
-                    kq[self.jac_rows[e]] += k_jac[e] * q[self.jac_cols[e]];
-                }
-            }
+            let LegNode { out, jq, ju, kq } = self.lin.node(legs, traj, node, self.horizon);
+            let (jac, k_jac) = (&self.lin.jac, &self.lin.k_jac);
             if node > 0 {
                 // Length and velocity rows of stage `node − 1`.
                 let k = node - 1;
@@ -321,9 +396,9 @@ impl LegRows {
                     b[row + 2 * LEGS + 2 * j] = v_max + kq[j];
                     b[row + 2 * LEGS + 2 * j + 1] = v_max - kq[j];
                 }
-                for (e, &kv) in k_jac[..nnz].iter().enumerate() {
+                for (e, &kv) in k_jac.iter().enumerate() {
                     let p = &self.stage_pos[k * nnz + e];
-                    for (slot, v) in [(0, self.jac[e]), (1, self.jac[e]), (3, kv)] {
+                    for (slot, v) in [(0, jac[e]), (1, jac[e]), (3, kv)] {
                         a_nz[p[2 * slot]] = v;
                         a_nz[p[2 * slot + 1]] = -v;
                     }
@@ -337,10 +412,10 @@ impl LegRows {
                     b[row + 2 * j] = a_max - c;
                     b[row + 2 * j + 1] = a_max + c;
                 }
-                for e in 0..nnz {
+                for (e, &v) in jac.iter().enumerate() {
                     let p = &self.stage_pos[node * nnz + e];
-                    a_nz[p[4]] = self.jac[e];
-                    a_nz[p[5]] = -self.jac[e];
+                    a_nz[p[4]] = v;
+                    a_nz[p[5]] = -v;
                 }
             } else {
                 // Terminal cones: `s = (h + 2a, 2 l̇, h − 2a)` with `h` the
@@ -355,8 +430,8 @@ impl LegRows {
                         b[row + 2] = h0 - 2.0 * brake;
                     }
                 }
-                for (e, &kv) in k_jac[..nnz].iter().enumerate() {
-                    let (p, v) = (&self.cone_pos[e], self.jac[e]);
+                for (e, &kv) in k_jac.iter().enumerate() {
+                    let (p, v) = (&self.cone_pos[e], jac[e]);
                     for (side, sign) in [(0, 1.0), (1, -1.0)] {
                         a_nz[p[4 * side]] = sign * v;
                         a_nz[p[4 * side + 1]] = -2.0 * v;
@@ -365,40 +440,6 @@ impl LegRows {
                     }
                 }
             }
-        }
-    }
-
-    /// `K = ∂(J(q) qd)/∂q` at `(q, qd)` on the pattern of `J`: the
-    /// derivative of `J` along `qd` (see the module doc), by a central
-    /// difference over the step `±ε qd` (two leg evaluations; zero at rest).
-    fn velocity_gradient(&mut self, legs: &dyn Legs, q: &[f64], qd: &[f64], k_jac: &mut [f64]) {
-        let n = q.len();
-        let speed = qd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if speed == 0.0 {
-            k_jac.fill(0.0);
-            return;
-        }
-        // A step of `K_STEP` in the fastest DoF (m or rad): truncation
-        // error `O(ε²)` of `J`'s third derivatives, rounding `O(1e-16/ε)`.
-        let eps = K_STEP / speed;
-        let zeros = [0.0; MAX_DOF];
-        let mut out = LegOutputs::default();
-        let (mut plus, mut minus) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-        for i in 0..n {
-            plus[i] = q[i] + eps * qd[i];
-            minus[i] = q[i] - eps * qd[i];
-        }
-        legs.eval_legs(&plus[..n], &zeros[..n], &zeros[..n], &mut out, k_jac);
-        legs.eval_legs(
-            &minus[..n],
-            &zeros[..n],
-            &zeros[..n],
-            &mut out,
-            &mut self.scratch,
-        );
-        let scale = 0.5 / eps;
-        for (k, &m) in k_jac.iter_mut().zip(&self.scratch) {
-            *k = (*k - m) * scale;
         }
     }
 }
@@ -476,18 +517,7 @@ mod tests {
             let n = chain.dof();
             let limits = chain.limits();
             let nnz = legs.leg_jacobian_rows().len();
-            let mut rows = LegRows {
-                bounds: LegBounds::new(legs.leg_limits(), 0.01),
-                horizon: 1,
-                jac_rows: legs.leg_jacobian_rows().to_vec(),
-                jac_cols: legs.leg_jacobian_cols().to_vec(),
-                first_row: 0,
-                cone_row: 0,
-                stage_pos: Vec::new(),
-                cone_pos: Vec::new(),
-                jac: vec![0.0; nnz],
-                scratch: vec![0.0; nnz],
-            };
+            let mut rows = LegLinearisation::new(legs);
             let mut worst: f64 = 0.0;
             for s in 0..8 {
                 let t = s as f64;

@@ -129,6 +129,7 @@
 //! is known is the application's choice, so the default stays at 2 s.
 #![warn(missing_docs)]
 
+mod backend;
 mod chain;
 mod command;
 mod config;
@@ -159,6 +160,7 @@ mod scenario;
 mod settings;
 mod simulate;
 mod smoothness;
+mod stage_problem;
 mod state;
 mod tally;
 mod terminal;
@@ -192,7 +194,9 @@ pub use reference_input::{
 };
 pub use runtime_chain::RuntimeChain;
 pub use scenario::{ParseScenarioError, Scenario};
-pub use settings::{CueObjective, Mode, Settings, SettingsBuilder, UnknownWeight, Weight, Weights};
+pub use settings::{
+    CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
+};
 pub use simulate::{simulate, simulate_with, Record, Recorder, Simulation};
 pub use smoothness::Smoothness;
 pub use state::{State, MAX_DOF};

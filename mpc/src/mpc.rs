@@ -2,6 +2,7 @@
 
 use std::time::{Duration, Instant};
 
+use crate::backend::Backend;
 use crate::chain::{Chain, HexapodLimits, Legs};
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
@@ -10,7 +11,6 @@ use crate::grid::TimeGrid;
 use crate::leg_rows::{self, LegBounds};
 use crate::objective::Objective;
 use crate::plan::{Plan, Trajectory};
-use crate::problem::Problem;
 use crate::safety::Envelope;
 use crate::settings::{Mode, Settings};
 use crate::state::{State, MAX_DOF};
@@ -95,7 +95,7 @@ pub struct Mpc<C: Chain> {
     settings: Settings,
     envelope: Envelope,
     objective: Objective,
-    problem: Problem,
+    problem: Backend,
     grid: TimeGrid,
     /// Fixed linearisation of [`Mode::Lti`].
     lti: Option<Lti>,
@@ -183,7 +183,7 @@ impl<C: Chain> Mpc<C> {
         let mut y0 = [0.0; 6];
         let mut jac = vec![0.0; model.jacobian_rows().len()];
         model.eval_with_jacobian(&zeros[..n], &zeros[..n], &zeros[..n], &mut y0, &mut jac);
-        let problem = Problem::new(
+        let problem = Backend::new(
             &settings,
             &grid,
             &envelope,

@@ -57,6 +57,29 @@ pub enum CueObjective {
     Perceived,
 }
 
+/// Which solver takes the MPC's QP.
+///
+/// # Example
+/// ```
+/// use mpc::{Settings, Solver};
+/// assert_eq!("riccati".parse::<Solver>().unwrap(), Solver::Riccati);
+/// let s = Settings::builder().solver(Solver::Riccati).build().unwrap();
+/// assert_eq!(s.solver(), Solver::Riccati);
+/// ```
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Display, EnumString, IntoStaticStr, VariantNames,
+)]
+#[strum(serialize_all = "snake_case")]
+#[non_exhaustive]
+pub enum Solver {
+    /// Clarabel on the sparse QP: the reference.
+    #[default]
+    Clarabel,
+    /// The Riccati interior-point solver of `cuegen-qp` on the QP in stage
+    /// form (physical objective only, so far).
+    Riccati,
+}
+
 /// Cost weights, per second of the cost integral: one tuning means the
 /// same at every `dt`.
 ///
@@ -319,6 +342,7 @@ pub struct Settings {
     deadline: Option<Duration>,
     leg_rows: bool,
     objective: CueObjective,
+    solver: Solver,
     perception: Perception,
 }
 
@@ -404,6 +428,11 @@ impl Settings {
     pub fn objective(&self) -> CueObjective {
         self.objective
     }
+
+    /// The QP solver. Default [`Solver::Clarabel`].
+    pub fn solver(&self) -> Solver {
+        self.solver
+    }
     /// The vestibular models and thresholds of [`CueObjective::Perceived`].
     pub fn perception(&self) -> &Perception {
         &self.perception
@@ -437,6 +466,7 @@ impl Default for SettingsBuilder {
                 deadline: None,
                 leg_rows: true,
                 objective: CueObjective::Physical,
+                solver: Solver::Clarabel,
                 perception: Perception::default(),
             },
         }
@@ -530,6 +560,13 @@ impl SettingsBuilder {
         self.inner.leg_rows = on;
         self
     }
+    /// The QP solver. Default [`Solver::Clarabel`]; [`Solver::Riccati`]
+    /// takes the physical objective only.
+    pub fn solver(mut self, solver: Solver) -> Self {
+        self.inner.solver = solver;
+        self
+    }
+
     /// What the tracking cost compares. Default [`CueObjective::Physical`];
     /// [`CueObjective::Perceived`] needs [`Mode::Rti`], [`Mode::Lti`] or
     /// [`Mode::Mrp`].
@@ -594,6 +631,13 @@ impl SettingsBuilder {
                 field: "objective",
                 value: 1.0,
                 reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
+            });
+        }
+        if s.objective == CueObjective::Perceived && s.solver == Solver::Riccati {
+            return Err(Error::InvalidSetting {
+                field: "solver",
+                value: 1.0,
+                reason: "the Riccati solver does not take the perceived objective yet: use solver clarabel",
             });
         }
         if s.deadline == Some(Duration::ZERO) {

@@ -183,6 +183,35 @@ fn step_with_leg_rows_allocates_only_inside_clarabel() {
     }
 }
 
+/// With the Riccati solver a step allocates nothing at all, legs
+/// included, in RTI and SQP (from the first step: everything is set up in
+/// `Mpc::new`).
+#[test]
+fn riccati_step_with_leg_rows_allocates_nothing() {
+    let chain = mpc::presets::chain(
+        kinematics_gen::Preset::MoogClass,
+        kinematics_gen::Variant::Exact,
+    );
+    let window: Vec<[f64; 6]> = (0..60)
+        .map(|k| [3.0, 3.0 * (0.2 * k as f64).sin(), G, 0.3, 0.0, 0.3])
+        .collect();
+    for mode in [Mode::Rti, Mode::Sqp] {
+        let settings = Settings::builder()
+            .mode(mode)
+            .solver(mpc::Solver::Riccati)
+            .build()
+            .unwrap();
+        let mut mpc = Mpc::new(chain, settings).unwrap();
+        let mut state = State::neutral(6).unwrap();
+        for k in 0..15 {
+            let (count, cmd) = allocations(|| mpc.step(&state, &window[k..]));
+            assert_eq!(cmd.status(), Status::Solved, "{mode:?} step {k}");
+            assert_eq!(count, 0, "{mode:?} step {k}");
+            state = advance(&state, cmd.qdd(), 0.05);
+        }
+    }
+}
+
 /// The caller's side of [`mpc::Pipelined::step`] (waiting for the worker,
 /// checking its command, handing over the next job) allocates nothing; the
 /// worker's steps are the MPC's, counted above.

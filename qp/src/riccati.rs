@@ -87,6 +87,11 @@ struct StageIndex {
     slack_quads: Vec<usize>,
 }
 
+/// A step shorter than this makes no progress; [`STALL_STEPS`] of them in
+/// a row end the solve (reduced accuracy if it is reached, else failed).
+const MIN_STEP: f64 = 1e-10;
+const STALL_STEPS: u32 = 3;
+
 /// Fraction of the way to the boundary that a step may go.
 const STEP_FRACTION: f64 = 0.99;
 
@@ -149,6 +154,10 @@ pub struct RiccatiSolver {
     scratch: Vec<f64>,
     touched: Vec<usize>,
     mark: Vec<bool>,
+    /// Scratch of the slack elimination: the members of one group and
+    /// their gradients.
+    members: Vec<Member>,
+    arena: Vec<(usize, f64)>,
     iterations: u32,
     objective: f64,
 }
@@ -228,6 +237,25 @@ impl RiccatiSolver {
         }
         let m = first;
         let stages = horizon + 1;
+        // Largest slack group: members and their gradients' entries
+        // (a quadratic row's gradient has at most `nz`).
+        let (mut max_members, mut max_arena) = (0, 0);
+        for s in &qp.stages {
+            for j in 0..s.penalties.len() {
+                let rows = s
+                    .rows
+                    .iter()
+                    .filter(|r| r.slack.is_some_and(|(k, _)| k == j));
+                let quads = s
+                    .quads
+                    .iter()
+                    .filter(|q| q.slack.is_some_and(|(k, _)| k == j));
+                let members = rows.clone().count() + quads.clone().count();
+                let arena = rows.map(|r| r.a.len).sum::<usize>() + quads.count() * nz;
+                max_members = max_members.max(members);
+                max_arena = max_arena.max(arena);
+            }
+        }
         RiccatiSolver {
             settings,
             nx,
@@ -270,6 +298,8 @@ impl RiccatiSolver {
             scratch: vec![0.0; nz],
             touched: Vec::with_capacity(nz),
             mark: vec![false; nz],
+            members: Vec::with_capacity(max_members),
+            arena: Vec::with_capacity(max_arena),
             iterations: 0,
             objective: 0.0,
         }
@@ -346,7 +376,7 @@ impl RiccatiSolver {
         if !self.start(qp) {
             return Outcome::Failed(QpFailure::Numerical);
         }
-        let mut best = f64::INFINITY;
+        // Consecutive steps too short to make progress.
         let mut stall = 0;
         loop {
             let (res_p, res_d, gap, mu) = self.residuals(qp);
@@ -363,20 +393,13 @@ impl RiccatiSolver {
                 let rt = s.settings.reduced_tolerance;
                 res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
             };
-            let merit = res_p.max(res_d).max(gap / obj_scale);
             if std::env::var_os("QP_TRACE").is_some() {
                 eprintln!(
                     "it {} p {res_p:.3e} d {res_d:.3e} gap {gap:.3e} mu {mu:.3e} obj {:.6e}",
                     self.iterations, self.objective
                 );
             }
-            if merit < 0.5 * best {
-                best = merit;
-                stall = 0;
-            } else {
-                stall += 1;
-            }
-            if self.iterations >= self.settings.max_iterations || stall >= 8 {
+            if self.iterations >= self.settings.max_iterations || stall >= STALL_STEPS {
                 return if reduced(self) {
                     Outcome::Reduced
                 } else if self.iterations >= self.settings.max_iterations {
@@ -389,6 +412,9 @@ impl RiccatiSolver {
                 return Outcome::Deadline;
             }
             if !self.factorise(qp) {
+                if std::env::var_os("QP_TRACE").is_some() {
+                    eprintln!("factorisation failed");
+                }
                 return Outcome::Failed(QpFailure::Numerical);
             }
             // Predictor.
@@ -419,6 +445,7 @@ impl RiccatiSolver {
             }
             self.newton(qp);
             let alpha = self.step_length();
+            stall = if alpha < MIN_STEP { stall + 1 } else { 0 };
             if std::env::var_os("QP_TRACE").is_some() {
                 eprintln!("   alpha_aff {alpha_aff:.3e} sigma {sigma:.3e} alpha {alpha:.3e}");
             }
@@ -627,7 +654,7 @@ impl RiccatiSolver {
             let si = &self.index[k];
             for (r, row) in s.rows.iter().enumerate() {
                 let g = side_sum(&self.gamma, si, r);
-                if g != 0.0 {
+                if g != 0.0 && row.slack.is_none() {
                     let (idx, val) = (&s.index[row.a.range()], &s.value[row.a.range()]);
                     for (&a, &va) in idx.iter().zip(val) {
                         let col = &mut h[a * nz..(a + 1) * nz];
@@ -647,51 +674,99 @@ impl RiccatiSolver {
                         h[a * nz + b] += 2.0 * l * va * vb;
                     }
                 }
-                quad_gradient(
-                    s,
-                    q,
-                    w,
-                    &mut self.scratch,
-                    &mut self.touched,
-                    &mut self.mark,
-                );
-                dense::rank1_on(h, nz, &self.touched, &self.scratch, g);
-                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                if q.slack.is_none() {
+                    quad_gradient(
+                        s,
+                        q,
+                        w,
+                        &mut self.scratch,
+                        &mut self.touched,
+                        &mut self.mark,
+                    );
+                    dense::rank1_on(h, nz, &self.touched, &self.scratch, g);
+                    clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                }
             }
-            // Eliminate each slack.
+            // Eliminate each slack: with the group's inequalities `i`
+            // (gradient `a_i`, `Γ_i`, `∇_ζ g_i = −c_i`) and `ζ ≥ 0`'s `Γ_0`,
+            // the pivot is `p = Γ_0 + Σ c_i² Γ_i` and the Schur complement
+            // `Σ Γ_i a_i a_iᵀ − w wᵀ/p` with `w = −Σ c_i Γ_i a_i`. Its
+            // diagonal terms are written without the cancellation of the
+            // two large terms when a row is active: per row (both sides,
+            // `a` and `−a`), `[(Γ_u + Γ_l) R + 4c² Γ_u Γ_l]/p` with `R` the
+            // pivot without the row; the cross terms are
+            // `−c_i c_j Γ_i Γ_j/p` per pair of different members.
             for j in 0..s.penalties.len() {
-                let mut pivot = self.gamma[si.first + si.slack_pos[j]];
+                self.members.clear();
+                self.arena.clear();
+                let g0 = self.gamma[si.first + si.slack_pos[j]];
                 for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
                     let row = &s.rows[r];
                     let c = row.slack.expect("listed under its slack").1;
                     let [up, lo] = si.row_sides[r];
                     let (gu, gl) = (side(&self.gamma, si, up), side(&self.gamma, si, lo));
-                    pivot += (gu + gl) * c * c;
-                    let coupling = c * (gl - gu);
+                    let start = self.arena.len();
                     for (&a, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
-                        self.scratch[a] += coupling * v;
-                        touch(a, &mut self.touched, &mut self.mark);
+                        self.arena.push((a, v));
                     }
+                    self.members.push(Member {
+                        start,
+                        len: self.arena.len() - start,
+                        weight: (gu + gl) * c * c,
+                        gamma: (gu, gl),
+                        c,
+                        coupling: c * (gl - gu),
+                    });
                 }
                 for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
                     let q = &s.quads[qi];
                     let c = q.slack.expect("listed under its slack").1;
                     let g = self.gamma[si.first + si.quad_pos[qi]];
-                    pivot += g * c * c;
                     let w = self.quad_w[self.quad_first[k] + qi];
-                    add_quad_gradient(
+                    quad_gradient(
                         s,
                         q,
                         w,
-                        -g * c,
                         &mut self.scratch,
                         &mut self.touched,
                         &mut self.mark,
                     );
+                    let start = self.arena.len();
+                    for &i in &self.touched {
+                        self.arena.push((i, self.scratch[i]));
+                    }
+                    clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                    self.members.push(Member {
+                        start,
+                        len: self.arena.len() - start,
+                        weight: g * c * c,
+                        gamma: (g, 0.0),
+                        c,
+                        coupling: -g * c,
+                    });
                 }
+                let pivot = g0 + self.members.iter().map(|m| m.weight).sum::<f64>();
                 self.zeta_pivot[si.zeta + j] = pivot;
-                dense::rank1_on(h, nz, &self.touched, &self.scratch, -1.0 / pivot);
-                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                for (a, ma) in self.members.iter().enumerate() {
+                    let rest = g0
+                        + self
+                            .members
+                            .iter()
+                            .enumerate()
+                            .filter(|&(b, _)| b != a)
+                            .map(|(_, m)| m.weight)
+                            .sum::<f64>();
+                    let (gu, gl) = ma.gamma;
+                    let own = ((gu + gl) * rest + 4.0 * ma.c * ma.c * gu * gl) / pivot;
+                    let va = &self.arena[ma.start..ma.start + ma.len];
+                    add_outer(h, nz, va, va, own);
+                    for mb in &self.members[a + 1..] {
+                        let vb = &self.arena[mb.start..mb.start + mb.len];
+                        let cross = -ma.coupling * mb.coupling / pivot;
+                        add_outer(h, nz, va, vb, cross);
+                        add_outer(h, nz, vb, va, cross);
+                    }
+                }
             }
         }
         // Backward recursion.
@@ -1001,6 +1076,33 @@ fn coupling(
             -g * c * 2.0 * quad_w[qi],
         );
         f(&s.index[q.d.range()], &s.value[q.d.range()], g * c);
+    }
+}
+
+/// One inequality (a row's two sides together) of a slack's group in the
+/// elimination: its gradient in the arena, `c² Σ Γ`, `(Γ_u, Γ_l)` (a
+/// quadratic row's `Γ` and 0), `c` and its coupling `c (Γ_l − Γ_u)`.
+#[derive(Clone, Copy, Debug)]
+struct Member {
+    start: usize,
+    len: usize,
+    weight: f64,
+    gamma: (f64, f64),
+    c: f64,
+    coupling: f64,
+}
+
+/// `h ← h + s·a bᵀ` for sparse `a`, `b` (`h` column-major, `ld × ld`).
+fn add_outer(h: &mut [f64], ld: usize, a: &[(usize, f64)], b: &[(usize, f64)], s: f64) {
+    if s == 0.0 {
+        return;
+    }
+    for &(j, bj) in b {
+        let col = &mut h[j * ld..(j + 1) * ld];
+        let sb = s * bj;
+        for &(i, ai) in a {
+            col[i] += sb * ai;
+        }
     }
 }
 

@@ -1,0 +1,545 @@
+//! The MPC's QP in stage form for the Riccati solver of `cuegen-qp`: the
+//! same problem as [`crate::problem`] (same cost, rows, slacks and
+//! terminal conditions), written on the augmented state
+//! `x̃_k = (q_k, q̇_k, u_{k−1})` so that every term is local to one stage.
+//!
+//! Stage `k` owns `z_k = (u_k, q_k, q̇_k, u_{k−1})`; `x̃_0 = (q_0, q̇_0,
+//! u_prev)` is data. The output `y_k = J_k (q_k, q̇_k, u_k) + c_k` is
+//! substituted into the cost; the error-rate term's `y_{k−1}` comes from
+//! `x̃_k` by inverting one integrator step (`q̇_{k−1} = q̇_k − h u_{k−1}`,
+//! `q_{k−1} = q_k − h q̇_k + h²/2 u_{k−1}`), exact on the dynamics. The
+//! node rows of `k` (state bounds with `ξ_k`, leg rows with `η_k`, the
+//! leg acceleration rows on `u_{k−1}`) and the terminal braking conditions
+//! (quadratic rows `(q̇/√(2a))² ≤ hi − q + s_q ξ` per side, and per leg)
+//! are rows of stage `k`; the false-rotation rows of `y_k` with `σ_k` too.
+//! Rows are divided by their slack's scale, so every slack enters with
+//! coefficient 1 and the rows are of order one.
+//!
+//! The linearisation is stored per stage and the QP's values are written
+//! from it before every solve; nothing allocates after [`StageProblem::new`].
+
+use std::time::{Duration, Instant};
+
+use cuegen_runtime::Legs;
+use qp::{Builder, Outcome, QuadId, RiccatiSolver, RowId, SlackId, StageQp};
+
+use crate::error::Error;
+use crate::grid::TimeGrid;
+use crate::leg_rows::{LegBounds, LegLinearisation, LEGS};
+use crate::objective::{Objective, ROTATION_AXES, STATE_SLACK_PENALTY};
+use crate::plan::Trajectory;
+use crate::safety::Envelope;
+use crate::settings::Settings;
+use crate::state::{State, MAX_DOF};
+
+/// Rows and slacks of one node's legs.
+struct NodeLegs {
+    eta: SlackId,
+    /// Length, speed and acceleration row of every leg.
+    rows: [[RowId; 3]; LEGS],
+}
+
+/// The QP in stage form and the Riccati solver.
+pub(crate) struct StageProblem {
+    qp: StageQp,
+    solver: RiccatiSolver,
+    n: usize,
+    objective: Objective,
+    envelope_bounds: Vec<crate::safety::QpBounds>,
+    half_ranges: Vec<(f64, f64, f64)>,
+    durations: Vec<f64>,
+    node_spacing: Vec<f64>,
+    input_spacing: Vec<f64>,
+    jac_rows: Vec<usize>,
+    jac_cols: Vec<usize>,
+    /// Per stage: the Jacobian values and the offsets `c_k = ȳ − J w̄`.
+    jac: Vec<f64>,
+    offsets: Vec<[f64; 6]>,
+    refs: Vec<[f64; 6]>,
+    e_prev: [f64; 6],
+    input_rows: Vec<RowId>,
+    state_rows: Vec<Option<(SlackId, Option<RowId>, RowId)>>,
+    rotation: Vec<Option<(SlackId, RowId)>>,
+    rotation_limit: f64,
+    terminal: Vec<Option<[QuadId; 2]>>,
+    legs: Option<LegState>,
+    deadline: Option<Instant>,
+    last_times: (Duration, Duration),
+    scratch: Vec<(usize, f64)>,
+}
+
+/// The leg rows and their linearisation.
+struct LegState {
+    bounds: LegBounds,
+    lin: LegLinearisation,
+    nodes: Vec<NodeLegs>,
+    terminal: [[QuadId; 2]; LEGS],
+}
+
+impl StageProblem {
+    /// Builds the QP as [`crate::problem::Problem::new`] does, in stage
+    /// form.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        settings: &Settings,
+        grid: &TimeGrid,
+        envelope: &Envelope,
+        objective: &Objective,
+        jac_rows: &[usize],
+        jac_cols: &[usize],
+        y0: &[f64; 6],
+        jac: &[f64],
+        legs: Option<&dyn Legs>,
+    ) -> Result<Self, Error> {
+        let n = envelope.dof();
+        let m = grid.intervals();
+        let (u, q, qd) = (|i| i, |i| n + i, |i| 2 * n + i);
+        let up = |i| 3 * n + i;
+        let mut b = Builder::new(m, 3 * n, n);
+        for k in 0..m {
+            for i in 0..n {
+                for (r, c) in [
+                    (i, q(i)),
+                    (i, qd(i)),
+                    (i, u(i)),
+                    (n + i, qd(i)),
+                    (n + i, u(i)),
+                    (2 * n + i, u(i)),
+                ] {
+                    b.dynamics_entry(k, r, c);
+                }
+            }
+        }
+        // The outputs' pattern in `z`.
+        let output_pattern = |row: usize| -> Vec<usize> {
+            (0..jac_rows.len())
+                .filter(|&e| jac_rows[e] == row)
+                .map(|e| match jac_cols[e] / n {
+                    0 => q(jac_cols[e] % n),
+                    1 => qd(jac_cols[e] % n),
+                    _ => u(jac_cols[e] % n),
+                })
+                .collect()
+        };
+        let mut input_rows = Vec::new();
+        let mut rotation = Vec::new();
+        let mut state_rows = Vec::new();
+        let mut terminal = Vec::new();
+        let rotation_on = objective.rotation.is_some();
+        for k in 0..=m {
+            if k < m {
+                for i in 0..n {
+                    input_rows.push(b.row(k, &[u(i)], None));
+                }
+                for &axis in &ROTATION_AXES {
+                    rotation.push(rotation_on.then(|| {
+                        let sigma = b.slack(k, 0.0);
+                        (sigma, b.row(k, &output_pattern(axis), Some((sigma, 1.0))))
+                    }));
+                }
+            }
+            if k == 0 {
+                continue;
+            }
+            for i in 0..n {
+                let xi = b.slack(k, STATE_SLACK_PENALTY);
+                let position = envelope
+                    .is_boxed(i)
+                    .then(|| b.row(k, &[q(i)], Some((xi, 1.0))));
+                let velocity = b.row(k, &[qd(i)], Some((xi, 1.0)));
+                state_rows.push(Some((xi, position, velocity)));
+                if k == m {
+                    terminal.push(
+                        envelope
+                            .is_boxed(i)
+                            .then(|| [0, 1].map(|_| b.quad(k, &[qd(i)], &[q(i)], Some((xi, 1.0))))),
+                    );
+                }
+            }
+        }
+        let legs = legs.map(|legs| {
+            let lin = LegLinearisation::new(legs);
+            let leg_pattern = |j: usize, at: &dyn Fn(usize) -> usize| -> Vec<usize> {
+                (0..lin.jac_rows.len())
+                    .filter(|&e| lin.jac_rows[e] == j)
+                    .map(|e| at(lin.jac_cols[e]))
+                    .collect()
+            };
+            let mut nodes = Vec::new();
+            for k in 1..=m {
+                let eta = b.slack(k, STATE_SLACK_PENALTY);
+                let rows = std::array::from_fn(|j| {
+                    let on_q = leg_pattern(j, &q);
+                    let speed: Vec<usize> =
+                        on_q.iter().copied().chain(leg_pattern(j, &qd)).collect();
+                    [
+                        b.row(k, &on_q, Some((eta, 1.0))),
+                        b.row(k, &speed, Some((eta, 1.0))),
+                        b.row(k, &leg_pattern(j, &up), Some((eta, 1.0))),
+                    ]
+                });
+                nodes.push(NodeLegs { eta, rows });
+            }
+            let eta = nodes[m - 1].eta;
+            let terminal = std::array::from_fn(|j| {
+                let on_q = leg_pattern(j, &q);
+                let speed: Vec<usize> = on_q.iter().copied().chain(leg_pattern(j, &qd)).collect();
+                [0, 1].map(|_| b.quad(m, &speed, &on_q, Some((eta, 1.0))))
+            });
+            LegState {
+                bounds: LegBounds::new(legs.leg_limits(), settings.dt()),
+                lin,
+                nodes,
+                terminal,
+            }
+        });
+        let mut qp = b.build();
+        for k in 0..m {
+            let h = grid.duration(k);
+            let (f, _) = qp.dynamics_mut(k);
+            for i in 0..n {
+                f[6 * i..6 * i + 6].copy_from_slice(&[1.0, h, 0.5 * h * h, 1.0, h, 1.0]);
+            }
+        }
+        let solver = RiccatiSolver::new(
+            &qp,
+            qp::Settings {
+                max_iterations: settings.solver_max_iterations(),
+                tolerance: settings.solver_tolerance(),
+                ..qp::Settings::default()
+            },
+        );
+        let mut problem = StageProblem {
+            qp,
+            solver,
+            n,
+            objective: objective.clone(),
+            envelope_bounds: (0..n).map(|i| envelope.qp_bounds(i)).collect(),
+            half_ranges: (0..n).map(|i| envelope.half_ranges(i)).collect(),
+            durations: (0..m).map(|k| grid.duration(k)).collect(),
+            node_spacing: (0..m).map(|k| grid.node_spacing(k)).collect(),
+            input_spacing: (0..m).map(|k| grid.input_spacing(k)).collect(),
+            jac_rows: jac_rows.to_vec(),
+            jac_cols: jac_cols.to_vec(),
+            jac: vec![0.0; m * jac_rows.len()],
+            offsets: vec![[0.0; 6]; m],
+            refs: vec![*y0; m],
+            e_prev: [0.0; 6],
+            input_rows,
+            state_rows,
+            rotation,
+            rotation_limit: objective.rotation.map_or(0.0, |(limit, _)| limit),
+            terminal,
+            legs,
+            deadline: None,
+            last_times: Default::default(),
+            scratch: Vec::with_capacity(8 * MAX_DOF * 6),
+        };
+        problem.write_fixed_rows();
+        let rest = Trajectory::new(n, m);
+        for k in 0..m {
+            problem.set_stage(k, y0, jac, &rest);
+        }
+        Ok(problem)
+    }
+
+    /// The rows whose values never change: input boxes, state bounds, the
+    /// DoFs' terminal conditions.
+    fn write_fixed_rows(&mut self) {
+        let n = self.n;
+        let m = self.durations.len();
+        for (r, &id) in self.input_rows.iter().enumerate() {
+            let (a, lo, hi) = self.qp.row_mut(id);
+            a[0] = 1.0;
+            (*lo, *hi) = self.envelope_bounds[r % n].qdd;
+        }
+        for (r, rows) in self.state_rows.iter().enumerate() {
+            let i = r % n;
+            let (sq, sqd, _) = self.half_ranges[i];
+            let b = self.envelope_bounds[i];
+            if let Some((_, position, velocity)) = rows {
+                if let Some(p) = position {
+                    let (a, lo, hi) = self.qp.row_mut(*p);
+                    a[0] = 1.0 / sq;
+                    (*lo, *hi) = (b.q.0 / sq, b.q.1 / sq);
+                }
+                let (a, lo, hi) = self.qp.row_mut(*velocity);
+                a[0] = 1.0 / sqd;
+                (*lo, *hi) = (b.qd.0 / sqd, b.qd.1 / sqd);
+            }
+        }
+        // `(q̇/√(2a s_q))² ≤ (hi − q)/s_q + ξ` and `(q̇/√(2a s_q))² ≤ (q − lo)/s_q + ξ`.
+        for (i, quads) in self.terminal.iter().enumerate() {
+            let Some([up, down]) = quads else { continue };
+            let (sq, _, _) = self.half_ranges[i];
+            let b = self.envelope_bounds[i];
+            for (id, sign, edge, accel) in [
+                (up, -1.0, b.q.1, b.brake_up),
+                (down, 1.0, -b.q.0, b.brake_down),
+            ] {
+                let quad = self.qp.quad_mut(*id);
+                quad.v[0] = 1.0 / (2.0 * accel * sq).sqrt();
+                quad.d[0] = sign / sq;
+                *quad.e = edge / sq;
+            }
+        }
+        let _ = m;
+    }
+
+    /// Linearises the leg rows along `traj` (nodes from the current state).
+    pub fn set_legs(&mut self, legs: &dyn Legs, traj: &Trajectory) {
+        let Some(state) = &mut self.legs else { return };
+        let m = self.durations.len();
+        let (lo, hi) = state.bounds.length;
+        let (sl, sv, sa) = state.bounds.scale;
+        let (v_max, a_max, brake) = (
+            state.bounds.velocity,
+            state.bounds.acceleration,
+            state.bounds.brake,
+        );
+        for node in 0..=m {
+            let at = state.lin.node(legs, traj, node, m);
+            let (jac, k_jac, rows_of) = (&state.lin.jac, &state.lin.k_jac, &state.lin.jac_rows);
+            for j in 0..LEGS {
+                let entries = || (0..jac.len()).filter(move |&e| rows_of[e] == j);
+                if node > 0 {
+                    let rows = state.nodes[node - 1].rows[j];
+                    let offset = at.out.length[j] - at.jq[j];
+                    let (a, l, h) = self.qp.row_mut(rows[0]);
+                    for (slot, e) in a.iter_mut().zip(entries()) {
+                        *slot = jac[e] / sl;
+                    }
+                    (*l, *h) = ((lo - offset) / sl, (hi - offset) / sl);
+                    let (a, l, h) = self.qp.row_mut(rows[1]);
+                    let count = entries().count();
+                    for (slot, e) in a[..count].iter_mut().zip(entries()) {
+                        *slot = k_jac[e] / sv;
+                    }
+                    for (slot, e) in a[count..].iter_mut().zip(entries()) {
+                        *slot = jac[e] / sv;
+                    }
+                    (*l, *h) = ((-v_max + at.kq[j]) / sv, (v_max + at.kq[j]) / sv);
+                }
+                if node < m {
+                    // The acceleration row of stage `node` acts on `u_node`,
+                    // which is `x̃_{node+1}`'s last block.
+                    let c = at.out.acceleration[j] - at.ju[j];
+                    let (a, l, h) = self.qp.row_mut(state.nodes[node].rows[j][2]);
+                    for (slot, e) in a.iter_mut().zip(entries()) {
+                        *slot = jac[e] / sa;
+                    }
+                    (*l, *h) = ((-a_max - c) / sa, (a_max - c) / sa);
+                } else {
+                    // `l̇² ≤ 2a (hi + s_l η − l)` per side, with `l̇ = K q + J q̇ − K q̄`
+                    // and `l = offset + J q`, divided by `s_l`.
+                    let offset = at.out.length[j] - at.jq[j];
+                    let scale = 1.0 / (2.0 * brake * sl).sqrt();
+                    let count = entries().count();
+                    for (side, (sign, edge)) in [(-1.0, hi - offset), (1.0, offset - lo)]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        let quad = self.qp.quad_mut(state.terminal[j][side]);
+                        for (slot, e) in quad.v[..count].iter_mut().zip(entries()) {
+                            *slot = k_jac[e] * scale;
+                        }
+                        for (slot, e) in quad.v[count..].iter_mut().zip(entries()) {
+                            *slot = jac[e] * scale;
+                        }
+                        *quad.v0 = -at.kq[j] * scale;
+                        for (slot, e) in quad.d.iter_mut().zip(entries()) {
+                            *slot = sign * jac[e] / sl;
+                        }
+                        *quad.e = edge / sl;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sets the initial state `(q_0, q̇_0)`.
+    pub fn set_initial_state(&mut self, x0: &State) {
+        let n = self.n;
+        let x = self.qp.x0_mut();
+        x[..n].copy_from_slice(x0.q());
+        x[n..2 * n].copy_from_slice(x0.qd());
+    }
+
+    /// Sets the last applied command (the jerk term of stage 0).
+    pub fn set_previous_input(&mut self, u_prev: &[f64]) {
+        let n = self.n;
+        self.qp.x0_mut()[2 * n..3 * n].copy_from_slice(u_prev);
+    }
+
+    /// Stores the linearisation of stage `k` about `w̄_k` of `traj` with
+    /// outputs `ybar` and Jacobian values `jac`, and `traj`'s input as the
+    /// solver's start.
+    pub fn set_stage(&mut self, k: usize, ybar: &[f64; 6], jac: &[f64], traj: &Trajectory) {
+        let n = self.n;
+        let nnz = self.jac_rows.len();
+        let mut offset = *ybar;
+        for e in 0..nnz {
+            let col = self.jac_cols[e];
+            let i = col % n;
+            // At `k = 0` the state part is `x_0`'s, which is in `z_0`: the
+            // offset is about `traj`'s node 0 as in `Problem::set_stage`.
+            let bar = match col / n {
+                0 => traj.q(k)[i],
+                1 => traj.qd(k)[i],
+                _ => traj.qdd(k)[i],
+            };
+            offset[self.jac_rows[e]] -= jac[e] * bar;
+        }
+        self.offsets[k] = offset;
+        self.jac[k * nnz..(k + 1) * nnz].copy_from_slice(jac);
+        self.solver.input_mut(k).copy_from_slice(traj.qdd(k));
+    }
+
+    /// Sets the references of every stage and the tracking error `e_prev`.
+    pub fn set_references(&mut self, refs: &[[f64; 6]], e_prev: &[f64; 6]) {
+        self.refs.copy_from_slice(refs);
+        self.e_prev = *e_prev;
+    }
+
+    /// Arms the deadline for the coming solves.
+    pub fn arm_deadline(&mut self, at: Instant) {
+        self.deadline = Some(at);
+    }
+
+    /// Pushes `w (y_k,c − r)²`-type terms: `a` of output `c` of stage
+    /// `k`'s linearisation scaled by `f`, onto `self.scratch`.
+    fn push_output(
+        &mut self,
+        k: usize,
+        c: usize,
+        f: f64,
+        map: impl Fn(usize, usize) -> [(usize, f64); 3],
+    ) {
+        let nnz = self.jac_rows.len();
+        for e in 0..nnz {
+            if self.jac_rows[e] == c {
+                let v = f * self.jac[k * nnz + e];
+                for (idx, w) in map(self.jac_cols[e] / self.n, self.jac_cols[e] % self.n) {
+                    if w != 0.0 {
+                        self.scratch.push((idx, v * w));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Writes the cost and the false-rotation rows from the stored
+    /// linearisation.
+    fn write_cost(&mut self) {
+        let n = self.n;
+        let m = self.durations.len();
+        let (u, q, qd, up) = (
+            |i| i,
+            move |i| n + i,
+            move |i| 2 * n + i,
+            move |i| 3 * n + i,
+        );
+        let o = self.objective.clone();
+        self.qp.clear_costs();
+        for k in 0..m {
+            let h = self.durations[k];
+            // `y_k` on `z_k`.
+            let same = move |block: usize, i: usize| match block {
+                0 => [(q(i), 1.0), (0, 0.0), (0, 0.0)],
+                1 => [(qd(i), 1.0), (0, 0.0), (0, 0.0)],
+                _ => [(u(i), 1.0), (0, 0.0), (0, 0.0)],
+            };
+            for c in 0..6 {
+                let (r, cy) = (self.refs[k][c], self.offsets[k][c]);
+                self.scratch.clear();
+                self.push_output(k, c, 1.0, same);
+                let a = std::mem::take(&mut self.scratch);
+                if o.output[c] != 0.0 {
+                    self.qp.add_square(k, &a, cy - r, h * o.output[c]);
+                }
+                self.scratch = a;
+                // Error rate: `(e_k − e_{k−1})²` with `y_{k−1}` through
+                // the inverse integrator step over `h_{k−1}`.
+                let rate = o.error_rate[c] / self.node_spacing[k];
+                if rate == 0.0 {
+                    continue;
+                }
+                if k == 0 {
+                    let a = std::mem::take(&mut self.scratch);
+                    self.qp.add_square(0, &a, cy - r - self.e_prev[c], rate);
+                    self.scratch = a;
+                    continue;
+                }
+                let hb = self.durations[k - 1];
+                let before = move |block: usize, i: usize| match block {
+                    0 => [(q(i), 1.0), (qd(i), -hb), (up(i), 0.5 * hb * hb)],
+                    1 => [(qd(i), 1.0), (up(i), -hb), (0, 0.0)],
+                    _ => [(up(i), 1.0), (0, 0.0), (0, 0.0)],
+                };
+                self.push_output(k - 1, c, -1.0, before);
+                let a = std::mem::take(&mut self.scratch);
+                let change = cy - self.offsets[k - 1][c] - (r - self.refs[k - 1][c]);
+                self.qp.add_square(k, &a, change, rate);
+                self.scratch = a;
+            }
+            for i in 0..n {
+                self.qp.add_square(k, &[(u(i), 1.0)], 0.0, h * o.input[i]);
+                let jerk = o.input_rate[i] / self.input_spacing[k];
+                self.qp
+                    .add_square(k, &[(u(i), 1.0), (up(i), -1.0)], 0.0, jerk);
+                let terminal = k + 1 == m;
+                let (tp, tv) = if terminal {
+                    (o.terminal_position[i], o.terminal_velocity[i])
+                } else {
+                    (0.0, 0.0)
+                };
+                self.qp
+                    .add_square(k + 1, &[(q(i), 1.0)], 0.0, h * o.position[i] + tp);
+                self.qp
+                    .add_square(k + 1, &[(qd(i), 1.0)], 0.0, h * o.velocity[i] + tv);
+            }
+            // `|y_a − r_a| ≤ ω_false + σ_a`.
+            if let Some((_, rho)) = o.rotation {
+                for (a_idx, &axis) in ROTATION_AXES.iter().enumerate() {
+                    let Some((sigma, row)) = self.rotation[3 * k + a_idx] else {
+                        continue;
+                    };
+                    *self.qp.penalty_mut(sigma) = h * rho;
+                    let nnz = self.jac_rows.len();
+                    let (a, lo, hi) = self.qp.row_mut(row);
+                    let mut slot = 0;
+                    for e in 0..nnz {
+                        if self.jac_rows[e] == axis {
+                            a[slot] = self.jac[k * nnz + e];
+                            slot += 1;
+                        }
+                    }
+                    let centre = self.refs[k][axis] - self.offsets[k][axis];
+                    (*lo, *hi) = (centre - self.rotation_limit, centre + self.rotation_limit);
+                }
+            }
+        }
+    }
+
+    /// Writes the QP and solves. Returns the outcome and the iterations.
+    pub fn solve(&mut self) -> (Outcome, u32) {
+        let start = Instant::now();
+        self.write_cost();
+        let solve_start = Instant::now();
+        let outcome = self.solver.solve(&self.qp, self.deadline);
+        self.last_times = (solve_start - start, solve_start.elapsed());
+        (outcome, self.solver.iterations())
+    }
+
+    /// Durations of the last QP update and solve.
+    pub fn last_times(&self) -> (Duration, Duration) {
+        self.last_times
+    }
+
+    /// Copies the solved inputs into `traj`.
+    pub fn read_inputs(&self, traj: &mut Trajectory) {
+        for k in 0..self.durations.len() {
+            traj.qdd_mut(k).copy_from_slice(self.solver.input(k));
+        }
+    }
+}
