@@ -21,6 +21,8 @@ pub struct ReplaySettings {
     pub speed: f64,
     /// The step the drive is sampled at, s.
     pub dt: f64,
+    /// The key to tag `CUE1` packets with (`None`: untagged).
+    pub key: Option<live::Key>,
 }
 
 /// Streams `source` sampled at `settings.dt` until its end or until `stop`
@@ -31,13 +33,8 @@ pub fn replay(
     stop: &AtomicBool,
 ) -> Result<ReplayReport, Error> {
     let reference = source.load(settings.dt)?;
-    Ok(live::replay(
-        reference.samples(),
-        settings.dt,
-        settings.to,
-        settings.format,
-        settings.speed,
-        mpc::GRAVITY,
-        stop,
-    )?)
+    let to = live::ReplaySettings::new(settings.to, settings.format)
+        .with_speed(settings.speed)
+        .with_key(settings.key.clone());
+    Ok(live::replay(reference.samples(), settings.dt, &to, stop)?)
 }

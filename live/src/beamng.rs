@@ -24,6 +24,7 @@
 //! vector, or the packet is rejected ([`PacketError::Inconsistent`]): a
 //! sender with another convention is refused, never cued wrongly.
 
+use crate::attitude::{body_rate_derivative, body_rates, cross, dot, euler_rates, rotation};
 use crate::error::PacketError;
 use crate::packet::{check_finite, Sample};
 
@@ -203,67 +204,6 @@ impl BeamNgEncoder {
     }
 }
 
-/// `R_IB = Rz(ψ) Ry(θ) Rx(φ)`, rows.
-fn rotation(phi: f64, theta: f64, psi: f64) -> [[f64; 3]; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = psi.sin_cos();
-    [
-        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-        [-st, ct * sf, ct * cf],
-    ]
-}
-
-/// Body rates of the Euler rates `[φ̇, θ̇, ψ̇]`.
-fn body_rates(phi: f64, theta: f64, rates: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let [dphi, dtheta, dpsi] = rates;
-    [
-        dphi - dpsi * st,
-        dtheta * cf + dpsi * sf * ct,
-        -dtheta * sf + dpsi * cf * ct,
-    ]
-}
-
-/// Euler rates of the body rates `ω` (the inverse of [`body_rates`], away
-/// from θ = ±90°).
-fn euler_rates(phi: f64, theta: f64, omega: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let dpsi = (omega[1] * sf + omega[2] * cf) / ct;
-    [omega[0] + dpsi * st, omega[1] * cf - omega[2] * sf, dpsi]
-}
-
-/// `d/dt ω` for Euler rates `e` and accelerations `ė`.
-fn body_rate_derivative(phi: f64, theta: f64, e: [f64; 3], de: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let [dphi, dtheta, dpsi] = e;
-    let [ddphi, ddtheta, ddpsi] = de;
-    [
-        ddphi - ddpsi * st - dpsi * ct * dtheta,
-        ddtheta * cf - dtheta * sf * dphi
-            + ddpsi * sf * ct
-            + dpsi * (cf * ct * dphi - sf * st * dtheta),
-        -ddtheta * sf - dtheta * cf * dphi + ddpsi * cf * ct
-            - dpsi * (sf * ct * dphi + cf * st * dtheta),
-    ]
-}
-
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -385,26 +325,5 @@ mod tests {
             BeamNgMotion::decode(&[0u8; 87]),
             Err(PacketError::Size { .. })
         ));
-    }
-
-    /// The derivative of the body rates matches finite differences of
-    /// `body_rates` along a smooth path of the Euler angles.
-    #[test]
-    fn body_rate_derivative_matches_finite_differences() {
-        let path = |t: f64| [0.3 * t.sin(), -0.2 * (1.1 * t).cos(), 0.5 * t];
-        let rate = |t: f64| [0.3 * t.cos(), 0.22 * (1.1 * t).sin(), 0.5];
-        let accel = |t: f64| [-0.3 * t.sin(), 0.242 * (1.1 * t).cos(), 0.0];
-        let h = 1e-6;
-        for t in [0.1, 0.7, 1.9] {
-            let w = |t: f64| {
-                let [p, th, _] = path(t);
-                body_rates(p, th, rate(t))
-            };
-            let fd: Vec<f64> = (0..3)
-                .map(|i| (w(t + h)[i] - w(t - h)[i]) / (2.0 * h))
-                .collect();
-            let [p, th, _] = path(t);
-            close(&body_rate_derivative(p, th, rate(t), accel(t)), &fd, 1e-8);
-        }
     }
 }

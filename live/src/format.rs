@@ -9,7 +9,8 @@ use std::str::FromStr;
 /// use live::Format;
 /// assert_eq!("beamng".parse::<Format>(), Ok(Format::BeamNg));
 /// assert_eq!(Format::Cuegen.to_string(), "cuegen");
-/// assert!("forza".parse::<Format>().is_err());
+/// assert_eq!("forza".parse::<Format>(), Ok(Format::Forza));
+/// assert!("f1".parse::<Format>().is_err());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
@@ -18,6 +19,8 @@ pub enum Format {
     Cuegen,
     /// BeamNG's MotionSim (`BNG1`).
     BeamNg,
+    /// Forza's Data Out (Sled, Dash; Forza Motorsport and Horizon).
+    Forza,
 }
 
 impl fmt::Display for Format {
@@ -25,6 +28,7 @@ impl fmt::Display for Format {
         f.write_str(match self {
             Format::Cuegen => "cuegen",
             Format::BeamNg => "beamng",
+            Format::Forza => "forza",
         })
     }
 }
@@ -35,7 +39,10 @@ impl FromStr for Format {
         match s {
             "cuegen" => Ok(Format::Cuegen),
             "beamng" => Ok(Format::BeamNg),
-            _ => Err(format!("unknown format `{s}`: expected cuegen or beamng")),
+            "forza" => Ok(Format::Forza),
+            _ => Err(format!(
+                "unknown format `{s}`: expected cuegen, beamng or forza"
+            )),
         }
     }
 }

@@ -3,10 +3,14 @@
 
 use mpc::{Command, FallbackAction, FallbackReason, State, Status, MAX_DOF};
 
+use crate::auth::{Key, TAG_LEN};
 use crate::error::PacketError;
 
 /// Size of a `CUE1` packet: magic, u32 sequence, f64 time, six f64.
 pub const SAMPLE_LEN: usize = 4 + 4 + 8 + 6 * 8;
+/// Size of an authenticated `CUE1` packet: the packet, then its 16-byte
+/// tag.
+pub const AUTH_SAMPLE_LEN: usize = SAMPLE_LEN + TAG_LEN;
 /// Size of a `CUC1` header: magic, u32 sequence, f64 time, u16 status,
 /// u16 fallback reason, u16 DoF count.
 pub const COMMAND_HEADER_LEN: usize = 4 + 4 + 8 + 2 + 2 + 2;
@@ -53,6 +57,41 @@ impl Sample {
             time,
             y,
         })
+    }
+
+    /// Decodes an authenticated `CUE1` packet: the tag is verified first
+    /// (in constant time), so anything but 80 bytes whose last 16 are the
+    /// tag of the first 64 under `key` is [`PacketError::Unauthenticated`]
+    /// and never parsed; then as [`Sample::decode`].
+    ///
+    /// ```
+    /// use live::{Key, Sample};
+    /// let key = Key::new([1; 32]);
+    /// let s = Sample { sequence: Some(7), time: 0.07, y: [0.0, 1.0, 9.81, 0.0, 0.0, 0.1] };
+    /// let packet = s.encode_authenticated(&key);
+    /// assert_eq!(Sample::decode_authenticated(&packet, &key), Ok(s));
+    /// assert!(Sample::decode_authenticated(&packet, &Key::new([2; 32])).is_err());
+    /// assert!(Sample::decode_authenticated(&s.encode(), &key).is_err());
+    /// ```
+    pub fn decode_authenticated(bytes: &[u8], key: &Key) -> Result<Sample, PacketError> {
+        if bytes.len() != AUTH_SAMPLE_LEN {
+            return Err(PacketError::Unauthenticated);
+        }
+        let (packet, tag) = bytes.split_at(SAMPLE_LEN);
+        if !key.verify(packet, tag) {
+            return Err(PacketError::Unauthenticated);
+        }
+        Sample::decode(packet)
+    }
+
+    /// Encodes as an authenticated `CUE1` packet: [`Sample::encode`], then
+    /// the tag of those 64 bytes under `key`.
+    pub fn encode_authenticated(&self, key: &Key) -> [u8; AUTH_SAMPLE_LEN] {
+        let packet = self.encode();
+        let mut out = [0u8; AUTH_SAMPLE_LEN];
+        out[..SAMPLE_LEN].copy_from_slice(&packet);
+        out[SAMPLE_LEN..].copy_from_slice(&key.tag(&packet));
+        out
     }
 
     /// Encodes as a `CUE1` packet (sequence 0 when there is none).
@@ -264,6 +303,77 @@ mod tests {
         assert_eq!(
             Sample::decode(&nan),
             Err(PacketError::NonFinite { field: "y" })
+        );
+    }
+
+    /// The test vector of docs/PROTOCOL.md ("Authenticated CUE1"), computed
+    /// independently (Python's `hmac` module): key `00 01 … 1f`, sample 1
+    /// at 0.01 s with `y = [0.5, −0.25, 9.81, 0.01, −0.02, 0.03]`.
+    #[test]
+    fn authenticated_test_vector() {
+        let hex = |s: &str| -> Vec<u8> {
+            (0..s.len())
+                .step_by(2)
+                .map(|i| u8::from_str_radix(&s[i..i + 2], 16).unwrap())
+                .collect()
+        };
+        let key = Key::new(std::array::from_fn(|i| i as u8));
+        let sample = Sample {
+            sequence: Some(1),
+            time: 0.01,
+            y: [0.5, -0.25, 9.81, 0.01, -0.02, 0.03],
+        };
+        let packet = hex(concat!(
+            "43554531010000007b14ae47e17a843f000000000000e03f000000000000d0bf",
+            "1f85eb51b89e23407b14ae47e17a843f7b14ae47e17a94bfb81e85eb51b89e3f",
+            "9d565927fe173927e457334e0d59579c"
+        ));
+        assert_eq!(sample.encode_authenticated(&key).to_vec(), packet);
+        assert_eq!(Sample::decode_authenticated(&packet, &key), Ok(sample));
+    }
+
+    /// With a key: a flipped bit anywhere (packet or tag), a truncated tag,
+    /// an untagged packet and a packet tagged under another key are all
+    /// unauthenticated, never parsed; a valid tag on a malformed packet is
+    /// malformed.
+    #[test]
+    fn forged_packets_are_unauthenticated() {
+        let key = Key::new([9; 32]);
+        let sample = Sample {
+            sequence: Some(3),
+            time: 0.3,
+            y: [1.0, 0.0, 9.81, 0.0, 0.0, 0.0],
+        };
+        let good = sample.encode_authenticated(&key);
+        for byte in 0..AUTH_SAMPLE_LEN {
+            let mut forged = good;
+            forged[byte] ^= 0x01;
+            assert_eq!(
+                Sample::decode_authenticated(&forged, &key),
+                Err(PacketError::Unauthenticated),
+                "bit flipped in byte {byte}"
+            );
+        }
+        for len in [0, SAMPLE_LEN, SAMPLE_LEN + 8, AUTH_SAMPLE_LEN - 1] {
+            assert_eq!(
+                Sample::decode_authenticated(&good[..len], &key),
+                Err(PacketError::Unauthenticated),
+                "{len} bytes"
+            );
+        }
+        let other = sample.encode_authenticated(&Key::new([8; 32]));
+        assert_eq!(
+            Sample::decode_authenticated(&other, &key),
+            Err(PacketError::Unauthenticated)
+        );
+        let mut bad = sample.encode();
+        bad[0] = b'X';
+        let mut tagged = [0u8; AUTH_SAMPLE_LEN];
+        tagged[..SAMPLE_LEN].copy_from_slice(&bad);
+        tagged[SAMPLE_LEN..].copy_from_slice(&key.tag(&bad));
+        assert_eq!(
+            Sample::decode_authenticated(&tagged, &key),
+            Err(PacketError::Magic)
         );
     }
 

@@ -8,10 +8,12 @@ use std::time::{Duration, Instant};
 
 use mpc::{integrate, Chain, Command, MotionCueing, Park, State, MAX_DOF};
 
-use crate::beamng::BeamNgMotion;
-use crate::error::{LiveError, PacketError};
+use crate::auth::Key;
+use crate::error::LiveError;
 use crate::format::Format;
-use crate::packet::{Sample, Setpoint, COMMAND_HEADER_LEN, STATUS_PARKING};
+use crate::inbox::{Inbox, InboxSettings};
+use crate::packet::{Setpoint, COMMAND_HEADER_LEN, STATUS_PARKING};
+use crate::source::SourcePolicy;
 
 /// How [`serve`] runs; build with [`ServeSettings::new`] and the `with_*`
 /// setters, each with a documented default.
@@ -28,6 +30,10 @@ pub struct ServeSettings {
     park_fraction: f64,
     park_timeout: Duration,
     output_rate: Option<f64>,
+    sources: SourcePolicy,
+    key: Option<Key>,
+    drain_packets: usize,
+    drain_time: Option<Duration>,
 }
 
 impl ServeSettings {
@@ -46,6 +52,10 @@ impl ServeSettings {
             park_fraction: 0.25,
             park_timeout: Duration::from_secs(30),
             output_rate: None,
+            sources: SourcePolicy::FirstSender,
+            key: None,
+            drain_packets: 1024,
+            drain_time: None,
         }
     }
     /// Input format. Default [`Format::Cuegen`].
@@ -59,7 +69,8 @@ impl ServeSettings {
         self
     }
     /// How long the sender may be silent before the reference fades to
-    /// neutral. Default 0.5 s.
+    /// neutral, the sender loses the latch to the next valid sender, and
+    /// its next packet may restart its stream. Default 0.5 s.
     pub fn with_silence(mut self, silence: Duration) -> Self {
         self.silence = silence;
         self
@@ -84,6 +95,28 @@ impl ServeSettings {
     /// neutral, `(0, 1]`. Default 0.25.
     pub fn with_park_fraction(mut self, fraction: f64) -> Self {
         self.park_fraction = fraction;
+        self
+    }
+    /// Whose packets are used. Default [`SourcePolicy::FirstSender`].
+    pub fn with_sources(mut self, sources: SourcePolicy) -> Self {
+        self.sources = sources;
+        self
+    }
+    /// The key `CUE1` packets must be tagged with (docs/PROTOCOL.md,
+    /// "Authenticated CUE1"); only with [`Format::Cuegen`]. Default none:
+    /// untagged packets.
+    pub fn with_key(mut self, key: Option<Key>) -> Self {
+        self.key = key;
+        self
+    }
+    /// The most packets one tick reads (`≥ 1`), and the most time it
+    /// spends reading them (`None`: 10 % of the tick); packets left waiting
+    /// are read at the next tick, or dropped by the kernel when its buffer
+    /// is full, and the tick counts as an overflow. Default 1024 packets,
+    /// 10 % of the tick.
+    pub fn with_drain_budget(mut self, packets: usize, time: Option<Duration>) -> Self {
+        self.drain_packets = packets;
+        self.drain_time = time;
         self
     }
     /// Setpoints per second, a whole multiple of the controller's rate:
@@ -123,8 +156,27 @@ pub struct ServeReport {
     /// Packets older than one already used (reordered, late).
     pub late: u64,
     /// Packets of the wrong size or magic, with NaN or infinite values, or
-    /// inconsistent.
+    /// inconsistent (from a sender that may send).
     pub malformed: u64,
+    /// Packets from a sender that may not send: outside `--allow`, or
+    /// another sender while the latched one is live. Never decoded.
+    pub foreign: u64,
+    /// With a key: packets without a valid tag (untagged, forged, altered,
+    /// truncated). Never used.
+    pub unauthenticated: u64,
+    /// Times the accepted sender started its stream again (its sequence
+    /// went back by more than the window, or back after a silence); the
+    /// packet is used.
+    pub restarts: u64,
+    /// Senders that took the latch (a new one after each release).
+    pub senders: u64,
+    /// Packets saying the vehicle is not driving (Forza's `IsRaceOn = 0`):
+    /// not used, the reference fades as in a silence.
+    pub idle: u64,
+    /// Ticks whose drain stopped at its budget with packets still waiting.
+    pub overflow: u64,
+    /// The longest drain of one tick.
+    pub drain_max: Duration,
     /// Ticks of the cueing controller.
     pub ticks: u64,
     /// Ticks whose step took longer than the deadline.
@@ -204,7 +256,23 @@ pub fn serve(
         step_times: Vec::with_capacity(expected_ticks),
         ..ServeReport::default()
     };
-    let mut inbox = Inbox::new(settings.format, g, settings.head);
+    if settings.key.is_some() && settings.format != Format::Cuegen {
+        return Err(LiveError::KeyFormat {
+            format: settings.format,
+        });
+    }
+    let mut inbox = Inbox::new(InboxSettings {
+        format: settings.format,
+        g,
+        head: settings.head,
+        key: settings.key.clone(),
+        sources: settings.sources.clone(),
+        silence: settings.silence,
+        max_packets: settings.drain_packets.max(1),
+        max_time: settings
+            .drain_time
+            .unwrap_or(Duration::from_secs_f64(0.1 * dt)),
+    });
     let mut state = State::neutral(n)?;
     let start = out.start;
     let mut tick = 0u64;
@@ -216,7 +284,7 @@ pub fn serve(
         }
         sleep_until(due);
         inbox.drain(&input, &mut report);
-        let reference = inbox.reference(&neutral, settings.silence, settings.fade);
+        let reference = inbox.reference(&neutral, settings.fade);
         let begin = Instant::now();
         let command = controller.step(&state, &[reference]);
         let took = begin.elapsed();
@@ -256,75 +324,6 @@ pub fn serve(
     }
     report.parked = park.is_parked(&state);
     Ok(report)
-}
-
-/// The newest valid sample and the bookkeeping of what arrived.
-struct Inbox {
-    format: Format,
-    g: f64,
-    head: [f64; 3],
-    newest: Option<(Sample, Instant)>,
-    last_sequence: Option<u32>,
-    buffer: [u8; 256],
-}
-
-impl Inbox {
-    fn new(format: Format, g: f64, head: [f64; 3]) -> Self {
-        Inbox {
-            format,
-            g,
-            head,
-            newest: None,
-            last_sequence: None,
-            buffer: [0; 256],
-        }
-    }
-
-    /// Takes every packet waiting on `socket`, without blocking.
-    fn drain(&mut self, socket: &UdpSocket, report: &mut ServeReport) {
-        while let Ok((len, _)) = socket.recv_from(&mut self.buffer) {
-            report.received += 1;
-            let now = Instant::now();
-            match self.decode(len) {
-                Err(_) => report.malformed += 1,
-                Ok(sample) => match (sample.sequence, self.last_sequence) {
-                    (Some(s), Some(last)) if s == last => report.duplicates += 1,
-                    (Some(s), Some(last)) if s < last => report.late += 1,
-                    (sequence, last) => {
-                        if let (Some(s), Some(last)) = (sequence, last) {
-                            report.dropped += u64::from(s - last - 1);
-                        }
-                        self.last_sequence = sequence;
-                        self.newest = Some((sample, now));
-                        report.used += 1;
-                    }
-                },
-            }
-        }
-    }
-
-    fn decode(&self, len: usize) -> Result<Sample, PacketError> {
-        let bytes = &self.buffer[..len];
-        match self.format {
-            Format::Cuegen => Sample::decode(bytes),
-            Format::BeamNg => BeamNgMotion::decode(bytes)?.to_sample(0.0, self.g, self.head),
-        }
-    }
-
-    /// The reference of this tick: the newest sample, fading to `neutral`
-    /// with time constant `fade` once the sender has been silent longer
-    /// than `silence` (neutral before the first sample).
-    fn reference(&self, neutral: &[f64; 6], silence: Duration, fade: f64) -> [f64; 6] {
-        let Some((sample, arrived)) = self.newest else {
-            return *neutral;
-        };
-        let quiet = arrived.elapsed().saturating_sub(silence).as_secs_f64();
-        if quiet == 0.0 {
-            return sample.y;
-        }
-        let keep = (-quiet / fade).exp();
-        std::array::from_fn(|c| neutral[c] + keep * (sample.y[c] - neutral[c]))
-    }
 }
 
 /// The setpoints going out: `per_tick` per controller tick, numbered from

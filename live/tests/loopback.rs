@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use std::time::Duration;
 
 use kinematics_gen::{Preset, Variant};
-use live::{replay, serve, Format, LiveError, Sample, ServeSettings, Setpoint};
+use live::{replay, serve, Format, LiveError, ReplaySettings, Sample, ServeSettings, Setpoint};
 use mpc::{
     integrate, presets, Chain, MotionCueing, Mpc, Preview, Previewed, Scenario, Settings, State,
 };
@@ -96,7 +96,8 @@ fn replayed_drive_matches_offline() {
             r
         });
         std::thread::sleep(Duration::from_millis(100));
-        let sent = replay(&samples, dt, listen, Format::Cuegen, 1.0, G, &stop).unwrap();
+        let to = ReplaySettings::new(listen, Format::Cuegen).with_gravity(G);
+        let sent = replay(&samples, dt, &to, &stop).unwrap();
         (server.join().unwrap().unwrap(), sent, rx.join().unwrap())
     });
     assert_eq!(sent.sent, samples.len() as u64);
