@@ -575,9 +575,24 @@ pub struct ServeArgs {
     /// Address to send a setpoint to every tick.
     #[arg(long, value_name = "ADDR")]
     pub send: std::net::SocketAddr,
-    /// Input packets: cuegen (CUE1) or beamng (BeamNG MotionSim BNG1).
+    /// Input packets: cuegen (CUE1), beamng (BeamNG MotionSim BNG1) or
+    /// forza (Forza Data Out, Sled or Dash).
     #[arg(long, default_value = "cuegen")]
     pub format: live::Format,
+    /// Senders that may drive the cabin: an IP address or a network
+    /// ADDR/PREFIX, repeatable; one sender at a time takes the latch.
+    /// Default: the first valid sender (address and port) takes it. `any`:
+    /// every sender's packets (any host on the network moves the cabin).
+    #[arg(long, value_name = "ADDR|CIDR|any")]
+    pub allow: Vec<live::Allow>,
+    /// Only CUE1 packets tagged with this key (32 random bytes, raw or as
+    /// 64 hex digits, readable by its owner only) are used.
+    #[arg(long, value_name = "FILE")]
+    pub key: Option<std::path::PathBuf>,
+    /// Seconds of silence after which the reference fades to neutral and
+    /// the sender loses the latch.
+    #[arg(long, value_name = "S", default_value_t = 0.5)]
+    pub silence: f64,
     /// rti (default), sqp, lti, mrp or washout.
     #[arg(long, default_value = "rti")]
     pub mode: CueMode,
@@ -610,9 +625,13 @@ pub struct ReplayArgs {
     /// Address to send the packets to.
     #[arg(long, value_name = "ADDR")]
     pub to: std::net::SocketAddr,
-    /// Packet format: cuegen (CUE1) or beamng (BNG1).
+    /// Packet format: cuegen (CUE1), beamng (BNG1) or forza (Forza Data
+    /// Out Sled).
     #[arg(long, default_value = "cuegen")]
     pub format: live::Format,
+    /// Tag every CUE1 packet with this key (as `serve --key`).
+    #[arg(long, value_name = "FILE")]
+    pub key: Option<std::path::PathBuf>,
     /// Time scale (2: twice as fast as recorded).
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,

@@ -57,6 +57,18 @@ pub enum CliError {
     /// Serialising the JSON output failed.
     #[error(transparent)]
     Json(#[from] serde_json::Error),
+    /// A key file that cannot be used.
+    #[error(transparent)]
+    Key(#[from] live::KeyError),
+    /// `--allow` values that do not go together.
+    #[error("--allow: {0}")]
+    Allow(#[from] live::AllowError),
+    /// A key given with a format that has no tags.
+    #[error("--key needs --format cuegen: {format} packets carry no tag")]
+    KeyFormat {
+        /// The format given.
+        format: live::Format,
+    },
     /// Installing the SIGINT/SIGTERM handler failed.
     #[error("installing the signal handler: {0}")]
     Signal(std::io::Error),
@@ -113,12 +125,17 @@ impl CliError {
                 | cuegen::Error::ReferenceInput(_)
                 | cuegen::Error::NoOracleTuning { .. }
                 | cuegen::Error::NoGeometry { .. }
-                | cuegen::Error::Live(live::LiveError::OutputRate { .. }) => true,
+                | cuegen::Error::Live(live::LiveError::OutputRate { .. })
+                | cuegen::Error::Live(live::LiveError::KeyFormat { .. }) => true,
                 _ => false,
             },
             CliError::Settings(e) => controller_input(e),
             CliError::Kinematics(e) => kinematics_input(e),
-            CliError::FlagRange { .. } | CliError::FlagList { .. } => true,
+            CliError::FlagRange { .. }
+            | CliError::FlagList { .. }
+            | CliError::Key(_)
+            | CliError::Allow(_)
+            | CliError::KeyFormat { .. } => true,
             CliError::Write { .. }
             | CliError::Signal(_)
             | CliError::Csv { .. }

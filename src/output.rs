@@ -1,5 +1,6 @@
 //! What every command's presentation shares: the JSON shape of a run's
-//! quality fields, the progress bar, JSON, CSV and text files.
+//! quality fields, the progress bar, JSON, CSV and text files, the key
+//! file of `serve` and `replay`.
 
 use std::fs::File;
 use std::path::Path;
@@ -121,4 +122,16 @@ pub fn stop_on_signals() -> Result<Arc<AtomicBool>, CliError> {
         signal_hook::flag::register(signal, Arc::clone(&stop)).map_err(CliError::Signal)?;
     }
     Ok(stop)
+}
+
+/// The key of `--key FILE`, refused with a format that has no tags.
+pub fn load_key(
+    path: Option<&std::path::Path>,
+    format: live::Format,
+) -> Result<Option<live::Key>, CliError> {
+    let Some(path) = path else { return Ok(None) };
+    if format != live::Format::Cuegen {
+        return Err(CliError::KeyFormat { format });
+    }
+    Ok(Some(live::Key::from_file(path)?))
 }

@@ -24,6 +24,13 @@ pub struct LiveSettings {
     pub format: Format,
     /// Stop (and park) after this long; `None`: until stopped.
     pub duration: Option<Duration>,
+    /// Whose packets are used.
+    pub sources: live::SourcePolicy,
+    /// The key packets must be tagged with (`None`: untagged).
+    pub key: Option<live::Key>,
+    /// How long the sender may be silent before the reference fades and
+    /// the sender loses the latch.
+    pub silence: Duration,
     /// Setpoints per second (a whole multiple of the controller's rate);
     /// `None`: one per tick.
     pub output_rate: Option<f64>,
@@ -62,6 +69,9 @@ pub fn serve(
         .with_format(live.format)
         .with_duration(live.duration)
         .with_output_rate(live.output_rate)
+        .with_sources(live.sources.clone())
+        .with_key(live.key.clone())
+        .with_silence(live.silence)
         .with_deadline(run.settings.clone().build()?.deadline());
     Ok(live::serve(
         &settings,

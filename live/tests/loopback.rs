@@ -3,69 +3,18 @@
 //! and lost, duplicated, reordered and malformed packets and a silent
 //! sender are counted and handled without leaving the limits.
 
-use std::net::{SocketAddr, UdpSocket};
+use std::net::UdpSocket;
 use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 use std::time::Duration;
 
 use kinematics_gen::{Preset, Variant};
-use live::{replay, serve, Format, LiveError, ReplaySettings, Sample, ServeSettings, Setpoint};
-use mpc::{
-    integrate, presets, Chain, MotionCueing, Mpc, Preview, Previewed, Scenario, Settings, State,
-};
+use live::{replay, serve, Format, LiveError, ReplaySettings, Sample, ServeSettings};
+use mpc::{integrate, presets, MotionCueing, Scenario, State};
 
-const G: f64 = 9.81;
-const REST: [f64; 6] = [0.0, 0.0, G, 0.0, 0.0, 0.0];
+mod common;
 
-fn controller(dt: f64) -> Previewed<Mpc<&'static (dyn Chain + Sync)>> {
-    controller_on(Preset::Hexapod, dt)
-}
-
-fn controller_on(preset: Preset, dt: f64) -> Previewed<Mpc<&'static (dyn Chain + Sync)>> {
-    let chain = presets::chain(preset, Variant::Exact);
-    let settings = Settings::builder().dt(dt).horizon(20).build().unwrap();
-    Previewed::new(Mpc::new(chain, settings).unwrap(), Preview::Hold, REST, 20).unwrap()
-}
-
-/// A free local UDP port (bound and released; the OS does not hand it out
-/// again at once).
-fn free_port() -> SocketAddr {
-    UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-}
-
-/// Collects the setpoints sent to `socket` until `done`.
-fn receive(socket: UdpSocket, done: &AtomicBool) -> Vec<Setpoint> {
-    socket
-        .set_read_timeout(Some(Duration::from_millis(50)))
-        .unwrap();
-    let mut buf = [0u8; 1024];
-    let mut got = Vec::new();
-    while !done.load(std::sync::atomic::Ordering::Relaxed) {
-        if let Ok((len, _)) = socket.recv_from(&mut buf) {
-            got.push(Setpoint::decode(&buf[..len]).unwrap());
-        }
-    }
-    got
-}
-
-fn assert_within_limits(chain: &dyn Chain, setpoints: &[Setpoint]) {
-    let l = chain.limits();
-    for p in setpoints {
-        for i in 0..chain.dof() {
-            let (q, qd) = (p.state.q()[i], p.state.qd()[i]);
-            assert!(
-                q >= l.q_min[i] && q <= l.q_max[i],
-                "tick {} dof {i}",
-                p.sequence
-            );
-            assert!(qd >= l.qd_min[i] && qd <= l.qd_max[i]);
-            assert!(p.qdd[i] >= l.qdd_min[i] && p.qdd[i] <= l.qdd_max[i]);
-        }
-    }
-}
+use common::{assert_within_limits, controller, controller_on, free_port, receive, G, REST};
 
 /// The corner drive replayed at its own rate (20 Hz, 7 s): every sample
 /// arrives, the server's commands are exactly those of the same

@@ -18,6 +18,8 @@ struct ReplayJson {
     speed: f64,
     sent: u64,
     send_errors: u64,
+    /// Whether the packets were tagged (`--key`).
+    authenticated: bool,
 }
 
 /// Streams the drive and reports what was sent.
@@ -36,6 +38,7 @@ pub fn run(args: &ReplayArgs) -> Result<String, CliError> {
         format: args.format,
         speed: args.speed,
         dt: args.dt,
+        key: output::load_key(args.key.as_deref(), args.format)?,
     };
     let stop = output::stop_on_signals()?;
     let source = args.reference.source();
@@ -48,6 +51,7 @@ pub fn run(args: &ReplayArgs) -> Result<String, CliError> {
         speed: args.speed,
         sent: report.sent,
         send_errors: report.send_errors,
+        authenticated: args.key.is_some(),
     };
     if args.json {
         output::json(&summary)

@@ -39,6 +39,25 @@ struct ServeJson {
     output_rate_hz: f64,
     /// Setpoints sent, parking included.
     setpoints: u64,
+    /// Who may send: "first sender", the `--allow` networks, or "any".
+    sources: String,
+    /// Whether packets must carry a valid tag (`--key`).
+    authenticated: bool,
+    /// Packets from senders that may not send (outside `--allow`, or not
+    /// the latched sender while it is live).
+    foreign: u64,
+    /// With `--key`: packets without a valid tag.
+    unauthenticated: u64,
+    /// Times the accepted sender started its stream again.
+    restarts: u64,
+    /// Senders that took the latch.
+    senders: u64,
+    /// Forza packets with `IsRaceOn = 0` (menus, pause).
+    idle: u64,
+    /// Ticks whose drain stopped at its budget with packets still waiting.
+    overflow: u64,
+    /// The longest drain of one tick, µs.
+    drain_us_max: f64,
 }
 
 /// Serves until stopped and reports.
@@ -57,10 +76,29 @@ pub fn run(args: &ServeArgs) -> Result<String, CliError> {
         }
         s => s.map(Duration::from_secs_f64),
     };
+    if !(args.silence.is_finite() && args.silence > 0.0) {
+        return Err(CliError::FlagRange {
+            flag: "silence",
+            expected: "finite and > 0 s",
+            value: args.silence,
+        });
+    }
+    let sources = live::SourcePolicy::from_allow(&args.allow)?;
+    if sources == live::SourcePolicy::Any {
+        eprintln!(
+            "warning: --allow any: every host that reaches {} moves the cabin; \
+             name the simulator's address with --allow ADDR instead",
+            args.listen
+        );
+    }
+    let key = output::load_key(args.key.as_deref(), args.format)?;
     let live = LiveSettings {
         listen: args.listen,
         send: args.send,
         format: args.format,
+        sources,
+        key,
+        silence: Duration::from_secs_f64(args.silence),
         duration,
         output_rate: args.output_rate,
         run,
@@ -113,6 +151,16 @@ impl ServeJson {
             step_us_max: sorted.last().copied().map_or(0.0, micros),
             output_rate_hz: args.output_rate.unwrap_or(1.0 / dt),
             setpoints: r.setpoints,
+            sources: live::SourcePolicy::from_allow(&args.allow)
+                .map_or_else(|e| e.to_string(), |p| p.to_string()),
+            authenticated: args.key.is_some(),
+            foreign: r.foreign,
+            unauthenticated: r.unauthenticated,
+            restarts: r.restarts,
+            senders: r.senders,
+            idle: r.idle,
+            overflow: r.overflow,
+            drain_us_max: micros(r.drain_max),
         }
     }
 
@@ -127,6 +175,20 @@ impl ServeJson {
             s,
             "packets: {} received, {} used, {} dropped, {} duplicates, {} late, {} malformed",
             self.received, self.used, self.dropped, self.duplicates, self.late, self.malformed
+        );
+        let _ = writeln!(
+            s,
+            "senders ({}{}): {} took the latch, {} foreign, {} unauthenticated, {} restarts, {} idle; \
+             {} ticks with packets left waiting, longest drain {:.0} µs",
+            self.sources,
+            if self.authenticated { ", tagged" } else { "" },
+            self.senders,
+            self.foreign,
+            self.unauthenticated,
+            self.restarts,
+            self.idle,
+            self.overflow,
+            self.drain_us_max
         );
         let _ = writeln!(
             s,
