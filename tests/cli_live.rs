@@ -2,87 +2,17 @@
 //! runs them against a vehicle simulation and a motion computer: the
 //! summary's counts, the setpoints inside the limits, the return to
 //! neutral at the end and on SIGTERM; `cue --preview` offline.
-use std::net::{SocketAddr, UdpSocket};
-use std::process::{Child, Command, Stdio};
+mod live_support;
+
+use std::net::UdpSocket;
+use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::thread;
 use std::time::Duration;
 
-use kinematics_gen::{Preset, Variant};
 use live::Setpoint;
-
-fn cuegen(args: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_cuegen"));
-    c.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
-    c
-}
-
-/// A port that is free now (bound and released).
-fn free_port() -> SocketAddr {
-    UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-}
-
-/// The motion computer: every setpoint received until `done`.
-fn motion_computer(socket: UdpSocket, done: Arc<AtomicBool>) -> thread::JoinHandle<Vec<Setpoint>> {
-    socket
-        .set_read_timeout(Some(Duration::from_millis(50)))
-        .unwrap();
-    thread::spawn(move || {
-        let mut buf = [0u8; 2048];
-        let mut got = Vec::new();
-        while !done.load(Ordering::Relaxed) {
-            if let Ok(n) = socket.recv(&mut buf) {
-                got.push(Setpoint::decode(&buf[..n]).expect("a well-formed setpoint"));
-            }
-        }
-        got
-    })
-}
-
-fn summary(child: Child) -> serde_json::Value {
-    let out = child.wait_with_output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
-
-/// Every setpoint inside the chain's position and velocity limits, the
-/// last at neutral (and a parking setpoint, if `served` parked for some
-/// ticks).
-fn assert_inside_and_parked(setpoints: &[Setpoint], served: &serde_json::Value) {
-    let chain = mpc::presets::chain(Preset::Hexapod, Variant::Exact);
-    let l = chain.limits();
-    assert!(setpoints.len() > 10, "{} setpoints", setpoints.len());
-    for s in setpoints {
-        for i in 0..chain.dof() {
-            let (q, qd) = (s.state.q()[i], s.state.qd()[i]);
-            assert!(q >= l.q_min[i] - 1e-9 && q <= l.q_max[i] + 1e-9, "q {q}");
-            assert!(
-                qd >= l.qd_min[i] - 1e-9 && qd <= l.qd_max[i] + 1e-9,
-                "qd {qd}"
-            );
-        }
-    }
-    let last = setpoints.last().unwrap();
-    for i in 0..chain.dof() {
-        let span = l.q_max[i] - l.q_min[i];
-        assert!(
-            last.state.q()[i].abs() < 0.3 * span,
-            "not parked: {:?}",
-            last.state.q()
-        );
-    }
-    if served["parking_ticks"].as_u64().unwrap() > 0 {
-        assert_eq!(last.status, live::STATUS_PARKING);
-    }
-}
+use live_support::{assert_inside_and_parked, cuegen, free_port, motion_computer, summary};
 
 /// A braking drive replayed into `serve`: every packet received and used,
 /// none malformed, no fallback, the platform parked at the end, and the
@@ -136,9 +66,18 @@ fn serve_and_replay_on_loopback() {
         "late",
         "fallbacks",
         "send_errors",
+        "foreign",
+        "unauthenticated",
+        "restarts",
+        "idle",
+        "overflow",
     ] {
         assert_eq!(served[key], 0, "{key}: {served}");
     }
+    assert_eq!(served["senders"], 1);
+    assert_eq!(served["sources"], "first sender");
+    assert_eq!(served["authenticated"], false);
+    assert_eq!(sent["authenticated"], false);
     assert_eq!(served["parked"], true);
     assert!(
         served["parking_ticks"].as_u64().unwrap() > 0,
@@ -252,4 +191,160 @@ fn cue_preview_offline() {
     .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("invalid preview"));
+}
+
+/// `serve` on a fresh port for `seconds` with `extra` flags, its setpoints
+/// collected; `client(listen)` runs meanwhile (300 ms in). The summary
+/// and the setpoints.
+fn serve_with(
+    extra: &[&str],
+    seconds: &str,
+    client: impl FnOnce(&str),
+) -> (serde_json::Value, Vec<Setpoint>, String) {
+    let send = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let send_addr = send.local_addr().unwrap().to_string();
+    let done = Arc::new(AtomicBool::new(false));
+    let computer = motion_computer(send, Arc::clone(&done));
+    let listen = free_port().to_string();
+    let mut args = vec![
+        "serve",
+        "--preset",
+        "hexapod",
+        "--listen",
+        &listen,
+        "--send",
+        &send_addr,
+        "--duration",
+        seconds,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    let server = cuegen(&args).spawn().unwrap();
+    thread::sleep(Duration::from_millis(300));
+    client(&listen);
+    let out = server.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{stderr}");
+    done.store(true, Ordering::Relaxed);
+    let setpoints = computer.join().unwrap();
+    let served = serde_json::from_slice(&out.stdout).expect("one JSON object on stdout");
+    (served, setpoints, stderr)
+}
+
+/// `replay --scenario braking` to `to` at speed 4 with `extra` flags.
+fn replay_braking(to: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "replay",
+        "--scenario",
+        "braking",
+        "--to",
+        to,
+        "--speed",
+        "4",
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    summary(cuegen(&args).spawn().unwrap())
+}
+
+/// A key file (0600) in a fresh directory.
+fn key_file(name: &str) -> std::path::PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = std::env::temp_dir().join(format!("cuegen-cli-key-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rig.key");
+    let hex: String = (0..32u8)
+        .map(|b| format!("{:02x}", b.wrapping_mul(37) ^ 0x5c))
+        .collect();
+    std::fs::write(&path, format!("{hex}\n")).unwrap();
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o600)).unwrap();
+    path
+}
+
+/// With `--key`: a drive replayed with the same key is used whole; the
+/// same drive untagged, from another port after the first has gone quiet,
+/// is dropped whole, as unauthenticated.
+#[test]
+fn keyed_serve_uses_tagged_packets_only() {
+    let key = key_file("keyed");
+    let key = key.to_str().unwrap();
+    let mut replays = Vec::new();
+    let (served, setpoints, _) = serve_with(&["--key", key], "5", |to| {
+        replays.push(replay_braking(to, &["--key", key]));
+        // Past the silence (0.5 s), when the tagged sender's latch is
+        // released: until then the untagged one would be foreign.
+        thread::sleep(Duration::from_millis(700));
+        replays.push(replay_braking(to, &[]));
+    });
+    let (tagged, untagged) = (&replays[0], &replays[1]);
+    assert_eq!(tagged["authenticated"], true);
+    assert_eq!(served["authenticated"], true);
+    assert_eq!(served["used"], tagged["sent"], "{served}");
+    assert_eq!(served["unauthenticated"], untagged["sent"], "{served}");
+    assert_eq!(served["malformed"], 0);
+    assert!(
+        served["parking_ticks"].as_u64().unwrap() > 0,
+        "braked: {served}"
+    );
+    assert_inside_and_parked(&setpoints, &served);
+
+    let forza = cuegen(&[
+        "replay",
+        "--scenario",
+        "braking",
+        "--to",
+        "127.0.0.1:9",
+        "--format",
+        "forza",
+        "--key",
+        key,
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(forza.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&forza.stderr).contains("--key needs --format cuegen"));
+}
+
+/// A braking drive replayed as Forza Data Out into `serve --format forza`:
+/// every packet used, the braking cued, the platform parked.
+#[test]
+fn forza_replay_into_forza_serve() {
+    let mut sent = serde_json::Value::Null;
+    let (served, setpoints, _) = serve_with(&["--format", "forza"], "4", |to| {
+        sent = replay_braking(to, &["--format", "forza"]);
+    });
+    assert_eq!(sent["format"], "forza");
+    assert_eq!(served["format"], "forza");
+    assert_eq!(served["used"], sent["sent"], "{served}");
+    assert_eq!(served["malformed"], 0);
+    assert!(
+        served["parking_ticks"].as_u64().unwrap() > 0,
+        "braked: {served}"
+    );
+    let pitched = setpoints.iter().any(|s| s.state.q()[4].abs() > 0.02);
+    assert!(pitched, "the braking pitched the platform");
+    assert_inside_and_parked(&setpoints, &served);
+}
+
+/// `--allow` another address: every packet of the replay (from 127.0.0.1)
+/// is foreign, none used; `--allow any` warns on standard error.
+#[test]
+fn allow_lists_and_any() {
+    let mut sent = serde_json::Value::Null;
+    let (served, _, _) = serve_with(&["--allow", "127.0.0.2", "--allow", "::1"], "3", |to| {
+        sent = replay_braking(to, &[]);
+    });
+    assert_eq!(served["foreign"], sent["sent"], "{served}");
+    assert_eq!(
+        (served["used"].as_u64(), served["senders"].as_u64()),
+        (Some(0), Some(0))
+    );
+    assert_eq!(
+        served["sources"],
+        "127.0.0.2/32, ::1/128 (one sender at a time)"
+    );
+
+    let (served, _, stderr) = serve_with(&["--allow", "any"], "0.5", |_| {});
+    assert_eq!(served["sources"], "any");
+    assert!(stderr.contains("warning: --allow any"), "{stderr}");
 }
