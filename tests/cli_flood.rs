@@ -96,9 +96,11 @@ fn flood_keeps_every_deadline() {
     let rate = flooded as f64 / seconds;
     eprintln!(
         "flood: {flooded} packets in {seconds:.1} s ({rate:.0}/s); serve read {} ({} foreign, {} used), \
-         {} ticks with packets left waiting, longest drain {} µs, {} deadline misses, step p99 {} µs",
+         {} ticks with packets left waiting, longest drain {} µs, steps at most {} µs late, \
+         {} deadline misses, step p99 {} µs",
         served["received"], served["foreign"], served["used"], served["overflow"],
-        served["drain_us_max"], served["deadline_misses"], served["step_us_p99"]
+        served["drain_us_max"], served["tick_late_us_max"], served["deadline_misses"],
+        served["step_us_p99"]
     );
     assert!(
         rate >= FLOOD_MIN_RATE,

@@ -15,6 +15,11 @@ use crate::serve::ServeReport;
 use crate::source::SourcePolicy;
 use crate::stream::{Order, Stream, Verdict};
 
+/// The longest sleep while waiting for a tick with no packet waiting: a
+/// flood of up to about 200,000 packets a second fills less than the
+/// kernel's default receive buffer (about 270 small datagrams) meanwhile.
+pub(crate) const POLL: Duration = Duration::from_millis(1);
+
 /// How the packets are read and judged.
 #[derive(Clone, Debug)]
 pub(crate) struct InboxSettings {
@@ -74,6 +79,28 @@ impl Inbox {
             newest: None,
             buffer: [0; 2048],
         }
+    }
+
+    /// Reads packets as they arrive until `due` (sleeping at most
+    /// [`POLL`] at a time while none is waiting), then drains the socket
+    /// within the budgets ([`Inbox::drain`]).
+    pub(crate) fn receive_until(
+        &mut self,
+        socket: &UdpSocket,
+        due: Instant,
+        report: &mut ServeReport,
+    ) {
+        loop {
+            let now = Instant::now();
+            if now >= due {
+                break;
+            }
+            match socket.recv_from(&mut self.buffer) {
+                Ok((len, from)) => self.take(len, from, now, report),
+                Err(_) => std::thread::sleep((due - now).min(POLL)),
+            }
+        }
+        self.drain(socket, report);
     }
 
     /// Takes the packets waiting on `socket`, without blocking, up to the
@@ -198,5 +225,88 @@ impl Inbox {
         }
         let keep = (-quiet / fade).exp();
         std::array::from_fn(|c| neutral[c] + keep * (sample.y[c] - neutral[c]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn new_inbox(max_packets: usize, max_time: Duration) -> Inbox {
+        Inbox::new(InboxSettings {
+            format: Format::Cuegen,
+            g: 9.81,
+            head: [0.0; 3],
+            key: None,
+            sources: SourcePolicy::FirstSender,
+            silence: Duration::from_millis(500),
+            max_packets,
+            max_time,
+        })
+    }
+
+    /// A socket with `n` `CUE1` packets waiting, numbered from 0.
+    fn waiting(n: u32) -> UdpSocket {
+        let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+        let to = socket.local_addr().unwrap();
+        let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
+        for k in 0..n {
+            let s = Sample {
+                sequence: Some(k),
+                time: 0.0,
+                y: [f64::from(k), 0.0, 9.81, 0.0, 0.0, 0.0],
+            };
+            sender.send_to(&s.encode(), to).unwrap();
+        }
+        // Loopback queues a datagram on the receiver before send_to
+        // returns; the sleep is slack only.
+        std::thread::sleep(Duration::from_millis(20));
+        socket.set_nonblocking(true).unwrap();
+        socket
+    }
+
+    /// A drain reads at most its packet budget and counts a tick with
+    /// packets left waiting as an overflow; the next drains read on, and
+    /// the newest packet read is the reference.
+    #[test]
+    fn drain_stops_at_the_packet_budget() {
+        let socket = waiting(20);
+        let mut inbox = new_inbox(8, Duration::from_secs(1));
+        let mut report = ServeReport::default();
+        inbox.drain(&socket, &mut report);
+        assert_eq!((report.received, report.used, report.overflow), (8, 8, 1));
+        assert_eq!(inbox.reference(&[0.0; 6], 1.0)[0], 7.0);
+        inbox.drain(&socket, &mut report);
+        inbox.drain(&socket, &mut report);
+        assert_eq!((report.received, report.overflow), (20, 2));
+        assert_eq!(inbox.reference(&[0.0; 6], 1.0)[0], 19.0);
+    }
+
+    /// A drain whose time budget is spent reads nothing more and counts
+    /// the overflow.
+    #[test]
+    fn drain_stops_at_the_time_budget() {
+        let socket = waiting(5);
+        let mut inbox = new_inbox(1024, Duration::ZERO);
+        let mut report = ServeReport::default();
+        inbox.drain(&socket, &mut report);
+        assert_eq!((report.received, report.overflow), (0, 1));
+        let mut inbox = new_inbox(1024, Duration::from_secs(1));
+        inbox.drain(&socket, &mut report);
+        assert_eq!((report.received, report.overflow), (5, 1));
+    }
+
+    /// Reading while waiting returns at the due time, having read what
+    /// came.
+    #[test]
+    fn receive_until_returns_at_the_due_time() {
+        let socket = waiting(3);
+        let mut inbox = new_inbox(1024, Duration::from_millis(1));
+        let mut report = ServeReport::default();
+        let due = Instant::now() + Duration::from_millis(30);
+        inbox.receive_until(&socket, due, &mut report);
+        let after = Instant::now();
+        assert!(after >= due && after < due + Duration::from_millis(20));
+        assert_eq!(report.received, 3);
     }
 }

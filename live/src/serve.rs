@@ -175,8 +175,11 @@ pub struct ServeReport {
     pub idle: u64,
     /// Ticks whose drain stopped at its budget with packets still waiting.
     pub overflow: u64,
-    /// The longest drain of one tick.
+    /// The longest drain of one tick (the bounded read at the tick, after
+    /// the reading while waiting for it).
     pub drain_max: Duration,
+    /// The latest a cueing step started after its tick was due.
+    pub start_late_max: Duration,
     /// Ticks of the cueing controller.
     pub ticks: u64,
     /// Ticks whose step took longer than the deadline.
@@ -211,8 +214,12 @@ pub struct Tick<'a> {
 /// docs/PROTOCOL.md); `observer` sees every cueing tick. The controller
 /// gets one row each tick, the newest sample (or the fade to neutral when
 /// the sender is silent): wrap it in [`mpc::Previewed`] for a predictor.
-/// The loop never waits on the network; after the sockets are open it
-/// allocates nothing but the step-time record.
+/// The loop never waits on the network beyond a tick's due time: between
+/// ticks it reads packets as they arrive (so that a flood it can keep up
+/// with does not fill the kernel's buffer and crowd out the sender's
+/// packets), and at the tick it drains what is left within the drain
+/// budget. After the sockets are open it allocates nothing but the
+/// step-time record.
 pub fn serve(
     settings: &ServeSettings,
     chain: &dyn Chain,
@@ -282,10 +289,12 @@ pub fn serve(
         if over || stop.load(Ordering::Relaxed) {
             break;
         }
-        sleep_until(due);
-        inbox.drain(&input, &mut report);
+        inbox.receive_until(&input, due, &mut report);
         let reference = inbox.reference(&neutral, settings.fade);
         let begin = Instant::now();
+        report.start_late_max = report
+            .start_late_max
+            .max(begin.saturating_duration_since(due));
         let command = controller.step(&state, &[reference]);
         let took = begin.elapsed();
         if report.step_times.len() < report.step_times.capacity() {

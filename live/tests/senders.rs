@@ -233,22 +233,30 @@ fn authenticated_forged_truncated_and_replayed_are_dropped() {
     );
 }
 
-/// A foreign flood for 2 s against a drain budget of 4 packets a tick:
-/// every tick stops at its budget (counted as overflow) and on time (no
-/// deadline miss, the drain within its time budget), and the setpoints
-/// stay inside the limits (checked by the harness).
+/// A foreign flood for 2 s while the real sender sends a sample every
+/// 50 ms: the packets are read as they come between ticks, so the real
+/// sender keeps the latch and its samples are used; every step starts on
+/// time (within the drain's 5 ms budget), no deadline is missed, and the
+/// setpoints stay inside the limits (checked by the harness).
 #[test]
-fn flood_is_drained_within_budget() {
+fn flood_keeps_the_latch_and_the_ticks() {
     let mut flooded = 0u64;
     let run = run(
         DT,
-        |l, c| settings(l, c, 2.0).with_drain_budget(4, None),
+        |l, c| settings(l, c, 2.5),
         |to| {
-            let flood = socket();
-            let packet = sample(7, 4.0).encode();
+            let (real, flood) = (socket(), socket());
+            real.send_to(&sample(0, -1.0).encode(), to).unwrap();
+            let packet = sample(4_000_000_000, 4.0).encode();
             let start = Instant::now();
+            let mut k = 1;
             while start.elapsed() < Duration::from_secs(2) {
-                for _ in 0..100 {
+                if start.elapsed() > Duration::from_millis(50) * k {
+                    real.send_to(&sample(k, -1.0 - 0.01 * f64::from(k)).encode(), to)
+                        .unwrap();
+                    k += 1;
+                }
+                for _ in 0..50 {
                     if flood.send_to(&packet, to).is_ok() {
                         flooded += 1;
                     }
@@ -257,15 +265,21 @@ fn flood_is_drained_within_budget() {
         },
     );
     let r = &run.report;
+    eprintln!("{flooded} flood packets sent: {r:?}");
     assert!(flooded > 20_000, "{flooded} packets sent");
     assert_eq!(r.deadline_misses, 0, "{r:?}");
-    assert!(r.overflow >= 30, "{r:?}");
-    assert!(r.received <= 4 * r.ticks, "{r:?}");
-    // The time budget is 5 ms (10 % of the tick), checked between packets;
-    // four packets take microseconds, the rest of the bound is slack for
-    // the scheduler of a shared machine.
-    assert!(r.drain_max < Duration::from_millis(25), "{r:?}");
-    assert_eq!(r.ticks, 40);
+    assert_eq!(r.senders, 1, "the real sender kept the latch: {r:?}");
+    assert!(r.foreign > 10_000, "{r:?}");
+    assert!(r.used >= 20, "{r:?}");
+    assert!(
+        run.ticks.iter().all(|(y, _)| y[0] <= 0.0),
+        "never the flood's +4"
+    );
+    // The drain's time budget is 5 ms (10 % of the tick), checked between
+    // packets; the rest of the bound is slack for the scheduler of a
+    // shared machine.
+    assert!(r.start_late_max < Duration::from_millis(25), "{r:?}");
+    assert_eq!(r.ticks, 50);
 }
 
 /// Forza packets with `IsRaceOn = 0` (menus, pause): counted as idle,

@@ -58,6 +58,8 @@ struct ServeJson {
     overflow: u64,
     /// The longest drain of one tick, µs.
     drain_us_max: f64,
+    /// The latest a cueing step started after its tick was due, µs.
+    tick_late_us_max: f64,
 }
 
 /// Serves until stopped and reports.
@@ -161,6 +163,7 @@ impl ServeJson {
             idle: r.idle,
             overflow: r.overflow,
             drain_us_max: micros(r.drain_max),
+            tick_late_us_max: micros(r.start_late_max),
         }
     }
 
@@ -179,7 +182,7 @@ impl ServeJson {
         let _ = writeln!(
             s,
             "senders ({}{}): {} took the latch, {} foreign, {} unauthenticated, {} restarts, {} idle; \
-             {} ticks with packets left waiting, longest drain {:.0} µs",
+             {} ticks with packets left waiting, longest drain {:.0} µs, steps at most {:.0} µs late",
             self.sources,
             if self.authenticated { ", tagged" } else { "" },
             self.senders,
@@ -188,7 +191,8 @@ impl ServeJson {
             self.restarts,
             self.idle,
             self.overflow,
-            self.drain_us_max
+            self.drain_us_max,
+            self.tick_late_us_max
         );
         let _ = writeln!(
             s,
