@@ -303,6 +303,30 @@ fn keyed_serve_uses_tagged_packets_only() {
     .unwrap();
     assert_eq!(forza.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&forza.stderr).contains("--key needs --format cuegen"));
+
+    // A key others may read is refused before anything is bound.
+    use std::os::unix::fs::PermissionsExt;
+    let open = key_file("open");
+    std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o644)).unwrap();
+    let refused = cuegen(&[
+        "serve",
+        "--preset",
+        "hexapod",
+        "--listen",
+        "127.0.0.1:0",
+        "--send",
+        "127.0.0.1:9",
+        "--key",
+        open.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains(open.to_str().unwrap()) && stderr.contains("mode 0644"),
+        "{stderr}"
+    );
 }
 
 /// A braking drive replayed as Forza Data Out into `serve --format forza`:

@@ -85,8 +85,8 @@ impl ServeSettings {
         self.deadline = deadline;
         self
     }
-    /// Where the driver's head is from the reference point of BeamNG's
-    /// vehicle, body frame, m. Default `[0, 0, 0]`.
+    /// Where the driver's head is from the reference point of BeamNG's or
+    /// Forza's vehicle, body frame, m. Default `[0, 0, 0]`.
     pub fn with_head(mut self, head: [f64; 3]) -> Self {
         self.head = head;
         self
