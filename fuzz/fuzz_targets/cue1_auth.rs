@@ -15,8 +15,8 @@ use live::{Key, PacketError, Sample, AUTH_SAMPLE_LEN, SAMPLE_LEN, TAG_LEN};
 fuzz_target!(|data: &[u8]| {
     let key = Key::new(std::array::from_fn(|i| i as u8));
     let verdict = Sample::decode_authenticated(data, &key);
-    let tagged_right = data.len() == AUTH_SAMPLE_LEN
-        && key.tag(&data[..SAMPLE_LEN]) == data[SAMPLE_LEN..];
+    let tagged_right =
+        data.len() == AUTH_SAMPLE_LEN && key.tag(&data[..SAMPLE_LEN]) == data[SAMPLE_LEN..];
     if tagged_right {
         assert_eq!(verdict, Sample::decode(&data[..SAMPLE_LEN]));
     } else {
@@ -29,15 +29,19 @@ fuzz_target!(|data: &[u8]| {
     let mut packet = [0u8; AUTH_SAMPLE_LEN];
     packet[..SAMPLE_LEN].copy_from_slice(&body);
     packet[SAMPLE_LEN..].copy_from_slice(&key.tag(&body));
-    assert_eq!(Sample::decode_authenticated(&packet, &key), Sample::decode(&body));
+    assert_eq!(
+        Sample::decode_authenticated(&packet, &key),
+        Sample::decode(&body)
+    );
     let other = Key::new([0x5a; 32]);
     assert_eq!(
         Sample::decode_authenticated(&packet, &other),
         Err(PacketError::Unauthenticated)
     );
     // One bit flipped, chosen by the input.
-    let bit = data.iter().fold(0usize, |a, &b| a.wrapping_mul(31).wrapping_add(usize::from(b)))
-        % (8 * AUTH_SAMPLE_LEN);
+    let bit = data.iter().fold(0usize, |a, &b| {
+        a.wrapping_mul(31).wrapping_add(usize::from(b))
+    }) % (8 * AUTH_SAMPLE_LEN);
     packet[bit / 8] ^= 1 << (bit % 8);
     assert_eq!(
         Sample::decode_authenticated(&packet, &key),

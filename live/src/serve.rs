@@ -228,6 +228,11 @@ pub fn serve(
     stop: &AtomicBool,
     observer: &mut dyn FnMut(&Tick<'_>),
 ) -> Result<ServeReport, LiveError> {
+    if settings.key.is_some() && settings.format != Format::Cuegen {
+        return Err(LiveError::KeyFormat {
+            format: settings.format,
+        });
+    }
     let socket = |what, addr: SocketAddr| move |source| LiveError::Socket { what, addr, source };
     let input =
         UdpSocket::bind(settings.listen).map_err(socket("listening on", settings.listen))?;
@@ -263,11 +268,6 @@ pub fn serve(
         step_times: Vec::with_capacity(expected_ticks),
         ..ServeReport::default()
     };
-    if settings.key.is_some() && settings.format != Format::Cuegen {
-        return Err(LiveError::KeyFormat {
-            format: settings.format,
-        });
-    }
     let mut inbox = Inbox::new(InboxSettings {
         format: settings.format,
         g,

@@ -401,3 +401,32 @@ fn forza_replay_cues_as_cue1() {
     assert!(moved > 0.01, "the corner moved the platform: {moved}");
     assert!(deviation < 1e-3 * moved, "{deviation} of {moved}");
 }
+
+/// A key with a format that has no tags is refused by `serve` and
+/// `replay` before anything is bound or sent.
+#[test]
+fn key_needs_cuegen_packets() {
+    let chain = mpc::presets::chain(
+        kinematics_gen::Preset::Hexapod,
+        kinematics_gen::Variant::Exact,
+    );
+    let key = Some(Key::new([1; 32]));
+    for format in [Format::BeamNg, Format::Forza] {
+        let settings = ServeSettings::new(common::free_port(), common::free_port())
+            .with_format(format)
+            .with_key(key.clone());
+        let err = live::serve(
+            &settings,
+            chain,
+            G,
+            &mut common::controller(DT),
+            &AtomicBool::new(false),
+            &mut |_| {},
+        )
+        .unwrap_err();
+        assert!(matches!(err, live::LiveError::KeyFormat { .. }), "{err}");
+        let to = ReplaySettings::new(common::free_port(), format).with_key(key.clone());
+        let err = replay(&[REST], DT, &to, &AtomicBool::new(false)).unwrap_err();
+        assert!(err.to_string().contains("(CUE1) packets only"), "{err}");
+    }
+}
