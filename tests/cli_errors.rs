@@ -349,3 +349,52 @@ fn controller_flags_out_of_range_are_input_errors() {
         &["output rate 30 Hz is not a whole multiple (≥ 1) of the controller's 20 Hz (dt 0.05 s)"],
     );
 }
+
+/// `serve`'s sender flags: a bad `--allow`, `any` with addresses, a
+/// silence out of range, key files too short or missing; each names the
+/// flag or the file and what is wrong.
+#[test]
+fn serve_sender_flags_are_checked() {
+    let serve = [
+        "serve",
+        "--preset",
+        "hexapod",
+        "--listen",
+        "127.0.0.1:0",
+        "--send",
+        "127.0.0.1:9",
+    ];
+    fails_with(
+        &[&serve[..], &["--allow", "10.0.0.0/40"]].concat(),
+        &["--allow", "prefix /40 is longer than the address (32 bits)"],
+    );
+    fails_with(
+        &[&serve[..], &["--allow", "rig.lan"]].concat(),
+        &["`rig.lan` is not an IP address, a network ADDR/PREFIX or `any`"],
+    );
+    fails_with(
+        &[&serve[..], &["--allow", "any", "--allow", "10.0.0.1"]].concat(),
+        &["--allow: `any` admits every sender"],
+    );
+    fails_with(
+        &[&serve[..], &["--silence", "0"]].concat(),
+        &["--silence must be finite and > 0 s"],
+    );
+    let dir = std::env::temp_dir().join(format!("cuegen-cli-errors-key-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let short = dir.join("short.key");
+    std::fs::write(&short, [7u8; 16]).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&short, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let short = short.to_str().unwrap();
+    fails_with(
+        &[&serve[..], &["--key", short]].concat(),
+        &[short, "16 bytes of key, expected 32"],
+    );
+    let missing = dir.join("missing.key");
+    let missing = missing.to_str().unwrap();
+    fails_with(
+        &[&serve[..], &["--key", missing]].concat(),
+        &[missing, "No such file"],
+    );
+}
