@@ -26,6 +26,19 @@ const FLOOD_SECONDS: f64 = 10.0;
 fn flood(to: &str) -> (u64, f64) {
     let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
     assert!(to.starts_with("127.0.0.1:"), "loopback only: {to}");
+    // Connected, and encoded beforehand: the loop costs one system call a
+    // packet, without a route lookup.
+    socket.connect(to).unwrap();
+    let mut packets: Vec<[u8; live::SAMPLE_LEN]> = (0..1024u32)
+        .map(|k| {
+            Sample {
+                sequence: Some(4_000_000_000 + k),
+                time: 0.0,
+                y: [4.0, 0.0, 9.81, 0.0, 0.0, 0.0],
+            }
+            .encode()
+        })
+        .collect();
     let start = Instant::now();
     let mut sent = 0u64;
     while start.elapsed().as_secs_f64() < FLOOD_SECONDS {
@@ -33,17 +46,12 @@ fn flood(to: &str) -> (u64, f64) {
             thread::sleep(Duration::from_micros(100));
             continue;
         }
-        for _ in 0..64 {
-            let packet = Sample {
-                sequence: Some(4_000_000_000 + (sent as u32 & 0xffff)),
-                time: 0.0,
-                y: [4.0, 0.0, 9.81, 0.0, 0.0, 0.0],
-            }
-            .encode();
-            if socket.send_to(&packet, to).is_ok() {
+        for packet in &packets[..64] {
+            if socket.send(packet).is_ok() {
                 sent += 1;
             }
         }
+        packets.rotate_left(64);
     }
     (sent, start.elapsed().as_secs_f64())
 }
