@@ -47,7 +47,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: 60,
-            tolerance: 1e-8,
+            tolerance: 1e-7,
             reduced_tolerance: 1e-5,
         }
     }
@@ -92,8 +92,13 @@ struct StageIndex {
 const MIN_STEP: f64 = 1e-10;
 const STALL_STEPS: u32 = 3;
 
+/// Slack groups of up to this many rows are eliminated member by member
+/// (no cancellation when a row is active); larger ones (the legs') by one
+/// rank-1 update, which costs `O(columns²)` instead of `O(rows² · nnz²)`.
+const PAIRWISE_MEMBERS: usize = 4;
+
 /// Fraction of the way to the boundary that a step may go.
-const STEP_FRACTION: f64 = 0.99;
+const STEP_FRACTION: f64 = 0.995;
 
 /// Diagonal shifts of the regularisation ladder, relative to the largest
 /// diagonal entry of `H̃_uu` (and at least this absolutely).
@@ -389,6 +394,15 @@ impl RiccatiSolver {
             if res_p <= tol && res_d <= tol && gap <= tol * obj_scale {
                 return Outcome::Solved;
             }
+            // Complementarity far below the tolerance while the dual
+            // residual sits at its rounding floor: more iterations only
+            // drive `Γ` to overflow.
+            if res_p <= tol
+                && gap <= 1e-3 * tol * obj_scale
+                && res_d <= self.settings.reduced_tolerance
+            {
+                return Outcome::Reduced;
+            }
             let reduced = |s: &Self| {
                 let rt = s.settings.reduced_tolerance;
                 res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
@@ -490,10 +504,30 @@ impl RiccatiSolver {
         for (z, d) in self.z.iter_mut().zip(&self.dz) {
             *z += d;
         }
-        for (z, d) in self.zeta.iter_mut().zip(&self.dzeta) {
-            *z += d;
-        }
         self.pi.copy_from_slice(&self.pi_new);
+        // The slacks' linear penalties make the penalty step's `ζ` useless
+        // (it trades them against `½ g²`): each starts instead at the
+        // smallest value that admits its rows, plus one.
+        self.zeta.fill(0.0);
+        self.evaluate_inequalities(qp);
+        for (k, s) in qp.stages.iter().enumerate() {
+            let si = &self.index[k];
+            for (i, kind) in si.kinds.iter().enumerate() {
+                let slack = match *kind {
+                    Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
+                    Kind::Quad(q) => s.quads[q].slack,
+                    Kind::Slack(_) => None,
+                };
+                if let Some((j, c)) = slack.filter(|&(_, c)| c > 0.0) {
+                    let need = self.rp[si.first + i] / c;
+                    let slot = &mut self.zeta[si.zeta + j];
+                    *slot = slot.max(need);
+                }
+            }
+        }
+        for z in &mut self.zeta {
+            *z += 1.0;
+        }
         self.evaluate_inequalities(qp);
         for i in 0..self.t.len() {
             self.t[i] = -self.rp[i];
@@ -501,6 +535,28 @@ impl RiccatiSolver {
         }
         shift_interior(&mut self.t);
         shift_interior(&mut self.lambda);
+        // `ζ ≥ 0`'s multipliers from the slacks' stationarity
+        // `p − Σ λ c − λ_0 = 0` (at least the rows' shifted level).
+        let floor = self.lambda.iter().fold(f64::INFINITY, |m, &l| m.min(l));
+        for (k, s) in qp.stages.iter().enumerate() {
+            let si = &self.index[k];
+            for (j, &p) in s.penalties.iter().enumerate() {
+                let mut rest = p;
+                for (i, kind) in si.kinds.iter().enumerate() {
+                    let slack = match *kind {
+                        Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
+                        Kind::Quad(q) => s.quads[q].slack,
+                        Kind::Slack(_) => None,
+                    };
+                    if let Some((jj, c)) = slack {
+                        if jj == j {
+                            rest -= self.lambda[si.first + i] * c;
+                        }
+                    }
+                }
+                self.lambda[si.first + si.slack_pos[j]] = rest.max(floor);
+            }
+        }
         true
     }
 
@@ -687,7 +743,8 @@ impl RiccatiSolver {
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
                 }
             }
-            // Eliminate each slack: with the group's inequalities `i`
+            // Eliminate each slack (groups of up to `PAIRWISE_MEMBERS`
+            // rows; larger ones by one rank-1 update): with the group's inequalities `i`
             // (gradient `a_i`, `Γ_i`, `∇_ζ g_i = −c_i`) and `ζ ≥ 0`'s `Γ_0`,
             // the pivot is `p = Γ_0 + Σ c_i² Γ_i` and the Schur complement
             // `Σ Γ_i a_i a_iᵀ − w wᵀ/p` with `w = −Σ c_i Γ_i a_i`. Its
@@ -747,6 +804,22 @@ impl RiccatiSolver {
                 }
                 let pivot = g0 + self.members.iter().map(|m| m.weight).sum::<f64>();
                 self.zeta_pivot[si.zeta + j] = pivot;
+                if self.members.len() > PAIRWISE_MEMBERS {
+                    // Large groups (the legs' 18 rows): `Σ Γ a aᵀ − w wᵀ/p`
+                    // as one rank-1 update over the group's columns.
+                    for m in &self.members {
+                        let (gu, gl) = m.gamma;
+                        let va = &self.arena[m.start..m.start + m.len];
+                        add_outer(h, nz, va, va, gu + gl);
+                        for &(i, v) in va {
+                            self.scratch[i] += m.coupling * v;
+                            touch(i, &mut self.touched, &mut self.mark);
+                        }
+                    }
+                    dense::rank1_on(h, nz, &self.touched, &self.scratch, -1.0 / pivot);
+                    clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                    continue;
+                }
                 for (a, ma) in self.members.iter().enumerate() {
                     let rest = g0
                         + self
@@ -908,12 +981,15 @@ impl RiccatiSolver {
             // `s = P_{k+1} d_k + p_{k+1}`.
             let p_next = &self.cost_to_go[(k + 1) * nx * nx..(k + 2) * nx * nx];
             let d = &self.rdyn[k * nx..(k + 1) * nx];
-            for i in 0..nx {
-                let mut v = self.cost_grad[(k + 1) * nx + i];
-                for j in 0..nx {
-                    v += p_next[j * nx + i] * d[j];
+            self.scratch[..nx].copy_from_slice(&self.cost_grad[(k + 1) * nx..(k + 2) * nx]);
+            // The dynamics hold exactly from the start on, but for rounding.
+            for (j, &dj) in d.iter().enumerate() {
+                if dj != 0.0 {
+                    let col = &p_next[j * nx..(j + 1) * nx];
+                    for (v, &p) in self.scratch[..nx].iter_mut().zip(col) {
+                        *v += p * dj;
+                    }
                 }
-                self.scratch[i] = v;
             }
             let g = &mut self.gbar[k * nz..(k + 1) * nz];
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {

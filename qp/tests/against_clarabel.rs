@@ -117,7 +117,7 @@ fn kkt_residual(qp: &StageQp, s: &RiccatiSolver) -> f64 {
 
 /// On random cueing-shaped QPs (1 to 4 DoF, 2 to 10 stages, with and
 /// without leg rows, starts outside the state bounds) the Riccati solver
-/// solves, its KKT residuals are below 1e-7, and it agrees with Clarabel:
+/// at tolerance 1e-8 solves, its KKT residuals are below 1e-7, and it agrees with Clarabel:
 /// objective to 1e-6 relative, inputs to 1e-4 of their range.
 #[test]
 fn matches_clarabel_on_random_stage_qps() {
@@ -128,9 +128,18 @@ fn matches_clarabel_on_random_stage_qps() {
         let m = rng.int(2, 10);
         let legs = case % 2 == 0;
         let qp = random_qp(&mut rng, n, m, legs);
-        let mut riccati = RiccatiSolver::new(&qp, Settings::default());
+        let settings = Settings {
+            tolerance: 1e-8,
+            ..Settings::default()
+        };
+        let mut riccati = RiccatiSolver::new(&qp, settings);
         let outcome = riccati.solve(&qp, None);
-        assert_eq!(outcome, Outcome::Solved, "case {case}: n {n}, m {m}");
+        // Reduced: stopped at the dual residual's rounding floor; the KKT
+        // check below decides.
+        assert!(
+            matches!(outcome, Outcome::Solved | Outcome::Reduced),
+            "case {case}: n {n}, m {m}: {outcome:?}"
+        );
         iterations.push(riccati.iterations());
         let kkt = kkt_residual(&qp, &riccati);
         assert!(kkt < 1e-7, "case {case}: KKT residual {kkt:e}");
