@@ -129,6 +129,8 @@ pub struct MpcCase {
     /// Leg rows in the QP ([`mpc::SettingsBuilder::leg_rows`]; no effect
     /// on a chain without a hexapod geometry).
     pub leg_rows: bool,
+    /// The QP solver.
+    pub solver: mpc::Solver,
 }
 
 /// One MPC timing: µs per step, of its phases on the loop's thread (none
@@ -179,7 +181,8 @@ pub fn time_mpc(case: &MpcCase) -> Result<MpcTiming, Error> {
         .dt(case.dt)
         .horizon(case.horizon)
         .blocking(case.blocking.clone())
-        .leg_rows(case.leg_rows);
+        .leg_rows(case.leg_rows)
+        .solver(case.solver);
     let intervals = settings.clone().build()?.blocks().len();
     let reference = Scenario::Urban.reference(case.dt)?;
     let chain = ResolvedChain::preset(case.preset);

@@ -193,6 +193,14 @@ pub struct BenchArgs {
     /// gets one row per case, with "leg_rows": false.
     #[arg(long, value_parser = PossibleValuesParser::new(["on", "off"]).map(|v| v == "on"))]
     pub leg_rows: Vec<bool>,
+    /// The QP solver of the MPC rows; repeatable: `--solver clarabel
+    /// --solver riccati` times each case with both, side by side.
+    /// Default: clarabel.
+    #[arg(long, value_parser = PossibleValuesParser::new(
+        <mpc::Solver as strum::VariantNames>::VARIANTS,
+    )
+    .map(|v| v.parse::<mpc::Solver>().expect("a listed solver")))]
+    pub solver: Vec<mpc::Solver>,
 }
 
 /// The MPC rates `cuegen bench` times.

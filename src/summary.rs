@@ -108,6 +108,9 @@ impl QualityJson {
 /// `"solver"` of a run: iterations and step times.
 #[derive(Clone, Debug, Serialize)]
 pub struct SolverJson {
+    /// The QP solver of the settings ([`mpc::Solver`]: `clarabel` or
+    /// `riccati`).
+    pub name: &'static str,
     /// [`Metrics::solver_iterations_mean`].
     pub iterations_mean: f64,
     /// Median step time, µs.
@@ -219,6 +222,7 @@ impl CueSummary {
             limit_violations: m.limit_violations,
             fallbacks: m.fallbacks,
             solver: SolverJson {
+                name: info.settings.solver().into(),
                 iterations_mean: m.solver_iterations_mean,
                 step_us_p50: micros(m.step_time_p50),
                 step_us_p99: micros(m.step_time_p99),

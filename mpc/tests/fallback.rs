@@ -5,7 +5,7 @@
 mod common;
 
 use common::{advance, Hexapod, REST};
-use mpc::{FallbackAction, FallbackReason, Mpc, QpFailure, Settings, State, Status};
+use mpc::{FallbackAction, FallbackReason, Mpc, QpFailure, Settings, Solver, State, Status};
 use std::time::Duration;
 
 const DT: f64 = 0.05;
@@ -90,43 +90,53 @@ fn window_length_rules() {
     assert!(empty.qdd().iter().all(|&u| u == 0.0));
 }
 
-/// A deadline that has always passed stops Clarabel through its
-/// termination callback; an iteration limit of 1 is a solver failure.
+/// With either solver: a deadline that has always passed stops the solve
+/// (Clarabel through its termination callback, the Riccati solver at its
+/// next iteration) and falls back to braking; an iteration limit of 1 is a
+/// solver failure; a generous deadline changes nothing.
 #[test]
 fn deadline_and_iteration_limit() {
     let state = State::neutral(6).unwrap();
     let window = [forward(1.0)];
-    let mut late = mpc(Settings::builder()
-        .deadline(Some(Duration::from_nanos(1)))
-        .build()
-        .unwrap());
-    let cmd = late.step(&state, &window);
-    assert!(matches!(
-        cmd.status(),
-        Status::Fallback {
-            reason: FallbackReason::DeadlineMiss,
-            action: FallbackAction::Brake
-        }
-    ));
-    assert_eq!(late.stats().fallbacks, 1);
-    let mut short = mpc(Settings::builder()
-        .solver_max_iterations(1)
-        .build()
-        .unwrap());
-    let cmd = short.step(&state, &window);
-    assert_eq!(
-        cmd.status(),
-        Status::Fallback {
-            reason: FallbackReason::SolverFailed(QpFailure::MaxIterations),
-            action: FallbackAction::Brake
-        }
-    );
-    // A generous deadline changes nothing.
-    let mut relaxed = mpc(Settings::builder()
-        .deadline(Some(Duration::from_secs(10)))
-        .build()
-        .unwrap());
-    assert_eq!(relaxed.step(&state, &window).status(), Status::Solved);
+    for solver in [Solver::Clarabel, Solver::Riccati] {
+        let builder = || Settings::builder().solver(solver);
+        let mut late = mpc(builder()
+            .deadline(Some(Duration::from_nanos(1)))
+            .build()
+            .unwrap());
+        let cmd = late.step(&state, &window);
+        assert!(
+            matches!(
+                cmd.status(),
+                Status::Fallback {
+                    reason: FallbackReason::DeadlineMiss,
+                    action: FallbackAction::Brake
+                }
+            ),
+            "{solver}: {:?}",
+            cmd.status()
+        );
+        assert_eq!(late.stats().fallbacks, 1);
+        let mut short = mpc(builder().solver_max_iterations(1).build().unwrap());
+        let cmd = short.step(&state, &window);
+        assert_eq!(
+            cmd.status(),
+            Status::Fallback {
+                reason: FallbackReason::SolverFailed(QpFailure::MaxIterations),
+                action: FallbackAction::Brake
+            },
+            "{solver}"
+        );
+        let mut relaxed = mpc(builder()
+            .deadline(Some(Duration::from_secs(10)))
+            .build()
+            .unwrap());
+        assert_eq!(
+            relaxed.step(&state, &window).status(),
+            Status::Solved,
+            "{solver}"
+        );
+    }
 }
 
 /// A state that cannot stop inside the limits (0.27 m at 0.5 m/s needs

@@ -604,8 +604,9 @@ impl RiccatiSolver {
         for (k, s) in qp.stages.iter().enumerate() {
             let zk = &self.z[k * nz..(k + 1) * nz];
             let rd = &mut self.rd_z[k * nz..(k + 1) * nz];
-            for i in 0..nz {
-                let hz: f64 = (0..nz).map(|j| s.hessian[j * nz + i] * zk[j]).sum();
+            for (i, col) in s.hessian.chunks_exact(nz).enumerate() {
+                // `H` is symmetric: row `i` is column `i`.
+                let hz: f64 = col.iter().zip(zk).map(|(a, b)| a * b).sum();
                 rd[i] = hz + s.gradient[i];
                 objective += (0.5 * hz + s.gradient[i]) * zk[i];
                 scale = scale.max(hz.abs()).max(s.gradient[i].abs());
@@ -866,10 +867,12 @@ impl RiccatiSolver {
                     *d += v * p;
                 }
             }
-            // `H̃ = H̄ + Fᵀ (P F)`: row `c` of `H̃` gains `v` times row `r` of `PF`.
+            // `H̃ = H̄ + Fᵀ (P F)`: row `c` of `H̃` gains `v` times row `r` of
+            // `PF`; `FᵀPF` is symmetric, so it goes into column `c`.
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
-                for col in 0..nz {
-                    h[col * nz + c] += v * self.pf[col * nx + r];
+                let col = &mut h[c * nz..(c + 1) * nz];
+                for (hc, pf) in col.iter_mut().zip(self.pf.chunks_exact(nx)) {
+                    *hc += v * pf[r];
                 }
             }
             let l = &mut self.chol[k * nu * nu..(k + 1) * nu * nu];
@@ -899,9 +902,12 @@ impl RiccatiSolver {
             }
             let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
             for j in 0..nx {
+                let gj = &gain[j * nu..(j + 1) * nu];
+                let hj = &h[(nu + j) * nz + nu..(nu + j + 1) * nz];
                 for i in j..nx {
-                    let mm: f64 = (0..nu).map(|a| gain[i * nu + a] * gain[j * nu + a]).sum();
-                    let v = h[(nu + j) * nz + nu + i] - mm;
+                    let gi = &gain[i * nu..(i + 1) * nu];
+                    let mm: f64 = gi.iter().zip(gj).map(|(a, b)| a * b).sum();
+                    let v = hj[i] - mm;
                     p[j * nx + i] = v;
                     p[i * nx + j] = v;
                 }
@@ -1039,11 +1045,13 @@ impl RiccatiSolver {
                 }
             }
             if k > 0 {
+                // `π = P Δx + p`, by columns of the symmetric `P`.
                 let p = &self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
                 let dx = &self.dz[k * nz + nu..(k + 1) * nz];
-                for i in 0..nx {
-                    let px: f64 = (0..nx).map(|j| p[j * nx + i] * dx[j]).sum();
-                    self.pi_new[k * nx + i] = px + self.cost_grad[k * nx + i];
+                let pi = &mut self.pi_new[k * nx..(k + 1) * nx];
+                for (i, (out, col)) in pi.iter_mut().zip(p.chunks_exact(nx)).enumerate() {
+                    *out = col.iter().zip(dx).map(|(a, b)| a * b).sum::<f64>()
+                        + self.cost_grad[k * nx + i];
                 }
             }
         }

@@ -168,3 +168,29 @@ fn matches_clarabel_on_random_stage_qps() {
         iterations.last().unwrap()
     );
 }
+
+/// The same data (the QP and the start's inputs) give bit-identical
+/// results: a second solver that solved another QP of the same structure
+/// first, then this one from the same (zero) start.
+#[test]
+fn deterministic() {
+    let mut rng = Rng(11);
+    let qp = random_qp(&mut rng, 3, 6, true);
+    let other = random_qp(&mut rng, 3, 6, true);
+    let mut a = RiccatiSolver::new(&qp, Settings::default());
+    let mut b = RiccatiSolver::new(&qp, Settings::default());
+    a.solve(&qp, None);
+    b.solve(&other, None);
+    for k in 0..qp.horizon() {
+        b.input_mut(k).fill(0.0);
+    }
+    b.solve(&qp, None);
+    for k in 0..=qp.horizon() {
+        let (za, zb) = (a.z(k), b.z(k));
+        assert!(
+            za.iter().zip(zb).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "stage {k}"
+        );
+    }
+    assert_eq!(a.iterations(), b.iterations());
+}

@@ -140,7 +140,7 @@ fn mpc_row(case: &MpcCase) -> Result<MpcRow, CliError> {
     let dofs = chain.chain(Variant::Exact)?;
     Ok(MpcRow {
         chain: case.preset.name().to_owned(),
-        solver: "clarabel",
+        solver: case.solver.into(),
         dt: case.dt,
         horizon: case.horizon,
         blocking: case.blocking.to_string(),
@@ -209,26 +209,37 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             .iter()
             .map(|&p| leg_rows_of(p, &args.leg_rows))
             .collect();
-        let runs = leg_rows.iter().map(Vec::len).sum::<usize>() * cases.len() * blockings.len();
+        let solvers = if args.solver.is_empty() {
+            vec![mpc::Solver::default()]
+        } else {
+            args.solver.clone()
+        };
+        let runs = leg_rows.iter().map(Vec::len).sum::<usize>()
+            * cases.len()
+            * blockings.len()
+            * solvers.len();
         let bar = progress_bar(runs, "MPC");
         for (&preset, leg_rows) in presets.iter().zip(&leg_rows) {
             for &(dt, horizon) in &cases {
                 for blocking in &blockings {
                     for &leg_rows in leg_rows {
-                        bar.set_message(format!(
-                            "MPC {preset} dt={dt} N={horizon} {blocking} legs {}",
-                            on_off(leg_rows)
-                        ));
-                        mpc_rows.push(mpc_row(&MpcCase {
-                            preset,
-                            dt,
-                            horizon,
-                            blocking: blocking.clone(),
-                            pipelined: args.pipelined,
-                            realtime: args.realtime,
-                            leg_rows,
-                        })?);
-                        bar.inc(1);
+                        for &solver in &solvers {
+                            bar.set_message(format!(
+                                "MPC {preset} dt={dt} N={horizon} {blocking} legs {} {solver}",
+                                on_off(leg_rows)
+                            ));
+                            mpc_rows.push(mpc_row(&MpcCase {
+                                preset,
+                                dt,
+                                horizon,
+                                blocking: blocking.clone(),
+                                pipelined: args.pipelined,
+                                realtime: args.realtime,
+                                leg_rows,
+                                solver,
+                            })?);
+                            bar.inc(1);
+                        }
                     }
                 }
             }
@@ -287,8 +298,9 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
         );
         let _ = writeln!(
             out,
-            "{:<16} {:>5} {:>4} {:<9} {:>3} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6} {:>4} {:>7} {:>7} {:>7} {:>8} {:>5} {:>9}",
+            "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6} {:>4} {:>7} {:>7} {:>7} {:>8} {:>5} {:>9}",
             "chain",
+            "solver",
             "dt",
             "N",
             "grid",
@@ -312,8 +324,8 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             let q = &r.quality;
             let _ = writeln!(
                 out,
-                "{:<16} {:>5} {:>4} {:<9} {:>3} {:>4} {:>8.0} / {:>7.0} {:>9.0} {} / {} {} / {} {} / {} {:>6.1} {:>4} {:>7.3} {:>7.4} {:>7.4} {:>8.5} {:>5} {:>8.1}s",
-                r.chain, r.dt, r.horizon, r.blocking, r.intervals, on_off(r.leg_rows), r.step_us_p50, r.step_us_p99,
+                "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>8.0} / {:>7.0} {:>9.0} {} / {} {} / {} {} / {} {:>6.1} {:>4} {:>7.3} {:>7.4} {:>7.4} {:>8.5} {:>5} {:>8.1}s",
+                r.chain, r.solver, r.dt, r.horizon, r.blocking, r.intervals, on_off(r.leg_rows), r.step_us_p50, r.step_us_p99,
                 r.step_us_max, cell(r.linearise_us_p50, 7, 0), cell(r.linearise_us_p99, 6, 0),
                 cell(r.update_us_p50, 7, 0), cell(r.update_us_p99, 6, 0),
                 cell(r.solve_us_p50, 8, 0), cell(r.solve_us_p99, 7, 0), r.iterations_mean, r.fallbacks,
