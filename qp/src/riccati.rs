@@ -378,9 +378,7 @@ impl RiccatiSolver {
     /// stopping at `deadline`.
     pub fn solve(&mut self, qp: &StageQp, deadline: Option<Instant>) -> Outcome {
         self.iterations = 0;
-        if !self.start(qp) {
-            return Outcome::Failed(QpFailure::Numerical);
-        }
+        self.start(qp);
         // Consecutive steps too short to make progress.
         let mut stall = 0;
         loop {
@@ -468,14 +466,16 @@ impl RiccatiSolver {
         }
     }
 
-    /// The starting point, as Clarabel finds one for a QP: from the
-    /// rolled-out inputs, one Newton step on `f + ½ Σ g_i²` (the system of
-    /// the iterations with `Γ = 1`: every inequality as a quadratic
-    /// penalty) gives `z`, `ζ` and `π`; then `t = −g` and `λ = g` (the
-    /// penalty's multiplier estimate) are each shifted into the interior:
-    /// by `1 − min` where a component is not already above `1e-8`.
-    /// `false` if the system cannot be factorised.
-    fn start(&mut self, qp: &StageQp) -> bool {
+    /// The starting point: the start's inputs rolled out (in the MPC the
+    /// shifted plan, near-feasible), each slack at the smallest value that
+    /// admits its rows plus one, `t = −g` and `λ = g` shifted into the
+    /// interior (by `1 − min` where a component is not above `1e-8`), and
+    /// the multipliers of `ζ ≥ 0` from the slacks' stationarity. (A
+    /// Clarabel-style start, one Newton step on `f + ½ Σ g²` first, was
+    /// measured: 22.7 iterations per QP on Sapphire Space's urban drive at
+    /// 100 Hz against 14.6 from the plan, as the step leaves the plan's
+    /// near-feasible point.)
+    fn start(&mut self, qp: &StageQp) {
         let (nu, nz) = (self.nu, self.nx + self.nu);
         self.z[nu..nz].copy_from_slice(&qp.x0);
         for k in 0..self.horizon {
@@ -491,24 +491,6 @@ impl RiccatiSolver {
         self.z[last..last + nu].fill(0.0);
         self.zeta.fill(0.0);
         self.pi.fill(0.0);
-        // With `λ = t = 1` and `rc = 2` the Newton system's right-hand side
-        // is `∇f + Σ g_i ∇g_i` (see `newton`).
-        self.t.fill(1.0);
-        self.lambda.fill(1.0);
-        let _ = self.residuals(qp);
-        if !self.factorise(qp) {
-            return false;
-        }
-        self.rc.fill(2.0);
-        self.newton(qp);
-        for (z, d) in self.z.iter_mut().zip(&self.dz) {
-            *z += d;
-        }
-        self.pi.copy_from_slice(&self.pi_new);
-        // The slacks' linear penalties make the penalty step's `ζ` useless
-        // (it trades them against `½ g²`): each starts instead at the
-        // smallest value that admits its rows, plus one.
-        self.zeta.fill(0.0);
         self.evaluate_inequalities(qp);
         for (k, s) in qp.stages.iter().enumerate() {
             let si = &self.index[k];
@@ -557,7 +539,6 @@ impl RiccatiSolver {
                 self.lambda[si.first + si.slack_pos[j]] = rest.max(floor);
             }
         }
-        true
     }
 
     /// `rp ← g(z, ζ)` (without `t`), and the rows' `aᵀz`, the quads' `w`.
