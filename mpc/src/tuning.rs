@@ -24,19 +24,29 @@
 //! reported as such).
 //!
 //! *Search*: Nelder–Mead (argmin) over the gains, break frequencies and
-//! crossovers that the chain uses, each mapped from its range `[lo, hi]`
-//! to an unbounded coordinate by `p = lo (hi/lo)^σ(x)` (`σ` logistic): gains
-//! in `[0.01, 1]`, high-pass and tilt frequencies in `[0.1, 20]` rad/s,
-//! breaks in `[0.005, 10]` rad/s, crossovers in `[0.05, 20]` rad/s, the
-//! tilt-acceleration limit in `[1, 100]` °/s² (translational gains
-//! and high-pass frequencies per axis, the first-order break, the tilt gain,
-//! low-pass frequency and acceleration limit, the rotational gain and the
-//! rate and yaw high-pass frequencies; the rails and yaw crossovers where
-//! the chain has both stages of a split); the tilt-rate limit stays at its
-//! value (the perception threshold, as in studies), as do the damping and
-//! the tracking bandwidth. The first simplex spans one unit of `x` around
-//! the start; when it converges before the budget, it restarts with a
-//! 0.3-unit simplex around the best point.
+//! crossovers that the chain uses (translational gains and high-pass
+//! frequencies per axis, the first-order break, the tilt gain, low-pass
+//! frequency and acceleration limit, the rotational gain and the rate and
+//! yaw high-pass frequencies; the rails and yaw crossovers where the chain
+//! has both stages of a split), each mapped from its range `[lo, hi]` to an
+//! unbounded coordinate by `p = lo (hi/lo)^σ(x)` (`σ` logistic):
+//! translational and rotational gains in `[0.01, 1]`, the tilt gain in
+//! `[0.5, 1]`, high-pass frequencies in `[0.1, 20]` rad/s, the tilt
+//! low-pass in `[0.5, 20]` rad/s, breaks in `[0.005, 10]` rad/s, crossovers
+//! in `[0.05, 20]` rad/s, the tilt-acceleration limit in `[1, 100]` °/s².
+//! The tilt-rate limit stays at its value (the perception threshold, as in
+//! studies), as do the damping and the tracking bandwidth. The first
+//! simplex spans one unit of `x` around the start; when it converges
+//! before the budget, it restarts with a 0.3-unit simplex around the best
+//! point.
+//!
+//! Tilt coordination is part of the classical structure, so its range
+//! keeps it on. Left free (gain from 0.01, low-pass from 0.1 rad/s), the
+//! search switches it off: the objective prices the false cues of a tilt
+//! that lags a lane change or a slalom above the sustained cue it gives in
+//! braking (hexapod, global tuning: J 1231 with the tilt gain at 0.01
+//! against 1244 with it in `[0.5, 1]`, where braking's f_x RMSE is 0.89 of
+//! doing nothing instead of 0.98; docs/RESULTS.md).
 
 use std::cell::RefCell;
 
@@ -288,11 +298,15 @@ impl Param {
 
     /// The search range `(lo, hi)`: gains up to 1 (no cue larger than the
     /// vehicle's), frequencies over the decades where washout filters
-    /// live, the tilt-acceleration limit from 1 to 100 °/s².
+    /// live, the tilt-acceleration limit from 1 to 100 °/s²; tilt
+    /// coordination kept on (gain from 0.5, low-pass from 0.5 rad/s, see
+    /// the module docs).
     fn bounds(self) -> (f64, f64) {
         match self {
-            Param::TranslationalGain(_) | Param::TiltGain | Param::RotationGain => (0.01, 1.0),
-            Param::HpFrequency(_) | Param::TiltFrequency => (0.1, 20.0),
+            Param::TranslationalGain(_) | Param::RotationGain => (0.01, 1.0),
+            Param::TiltGain => (0.5, 1.0),
+            Param::HpFrequency(_) => (0.1, 20.0),
+            Param::TiltFrequency => (0.5, 20.0),
             Param::HpBreak | Param::RateFrequency | Param::YawFrequency => (0.005, 10.0),
             Param::RailCrossover | Param::YawCrossover => (0.05, 20.0),
             Param::TiltAccelerationLimit => (1f64.to_radians(), 100f64.to_radians()),
@@ -306,10 +320,15 @@ impl Param {
         (lo.ln() + (hi / lo).ln() / (1.0 + (-x).exp())).exp()
     }
 
-    /// The search coordinate of `value` (clamped just inside the range).
+    /// The search coordinate of `value`, clamped to 5–95 % of the range
+    /// (in `ln p`): at the logistic's tails a unit step of `x` barely moves
+    /// `p` (from 0.1 % of the range, one unit reaches 0.3 %), so a start at
+    /// a bound would keep the whole first simplex there. The start itself
+    /// is evaluated as it is ([`tune_washout`] returns it unless the search
+    /// finds better).
     fn coordinate(self, value: f64) -> f64 {
         let (lo, hi) = self.bounds();
-        let u = ((value.ln() - lo.ln()) / (hi / lo).ln()).clamp(1e-3, 1.0 - 1e-3);
+        let u = ((value.ln() - lo.ln()) / (hi / lo).ln()).clamp(0.05, 0.95);
         (u / (1.0 - u)).ln()
     }
 

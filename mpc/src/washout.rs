@@ -34,12 +34,16 @@
 //!    `yaw_frequency`. With a yaw-drive and a hexapod, the yaw is split
 //!    complementarily: the yaw-drive takes the part below `yaw_crossover`
 //!    (second-order low-pass, damping 1), the hexapod's yaw the rest. The
-//!    hexapod's Euler rates are `W(φ, θ)⁻¹` of its platform rates, plus the
-//!    tilt rates.
+//!    hexapod's Euler rates are `W(φ, θ)⁻¹` of its platform rates (the
+//!    body rates less the yaw-drive's share, in the platform frame), plus
+//!    the tilt rates of step 1: the tilt is the sustained part of the
+//!    hexapod's roll and pitch.
 //! 3. *CRP offset.* The head sits at `r` from the MRP, so the cabin's own
 //!    rotation adds `Δ = ω̇ × r + ω × (ω × r)` to the specific force there
 //!    (eq. 16). The washout computes `Δ` from the body rates it commands
-//!    in this step (`ω̇` by their difference over the step) and subtracts it
+//!    in this step, those of the hexapod's Euler rates (tilt included) and
+//!    the yaw-drive's rate through the chain's rotation (`ω̇` by their
+//!    difference over the step), and subtracts it
 //!    from the translational demand, so the translations cancel the lever
 //!    arm's specific force above the washout frequencies (its low-frequency
 //!    part is washed out with the rest; positions stay bounded). Rotations
@@ -64,24 +68,29 @@
 //!    position and velocity and tracks them with feed-forward plus a
 //!    critically damped PD (`tracking_frequency`), which only acts after a
 //!    clamp; a DoF without a role is held at neutral. The command is
-//!    clamped to the acceleration limits and passes the MPC's safety check,
-//!    else it falls back to braking. A tuned parameter set stays inside the
-//!    workspace by its filtering alone ([`crate::tune_washout`]).
+//!    clamped to the acceleration limits and must pass the MPC's exact
+//!    safety check (boxes and, with a hexapod geometry, the legs along the
+//!    whole braking path; [`crate::Mpc`]'s rule), else the braking command
+//!    is applied instead, reported as a fallback and counted
+//!    ([`Washout::fallbacks`]). So no command of any tuning leaves the
+//!    workspace; a tuned parameter set stays inside it by its filtering
+//!    alone ([`crate::tune_washout`]: no fallback).
 //!
 //! Filters are discretised with the bilinear transform; the step allocates
 //! nothing.
 
 use std::path::Path;
 
-use kinematics_gen::{Chain as ChainDef, ConfigError, Stage};
+use kinematics_gen::{Chain as ChainDef, ConfigError, Stage, Variant};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::chain::Limits;
+use crate::chain::{Chain, Limits};
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
 use crate::error::Error;
 use crate::integrator;
+use crate::runtime_chain::RuntimeChain;
 use crate::safety::Envelope;
 use crate::settings::positive;
 use crate::state::{State, MAX_DOF};
@@ -753,6 +762,11 @@ pub struct Washout {
     filters: Filters,
     /// Desired position and velocity per DoF.
     desired: Vec<(f64, f64)>,
+    /// The chain through the tapes, with a hexapod geometry: its legs are
+    /// part of the safety check.
+    legs: Option<RuntimeChain>,
+    /// Commands the safety check refused.
+    fallbacks: usize,
 }
 
 impl Washout {
@@ -774,7 +788,19 @@ impl Washout {
             qdd_min: get(|l| l.acceleration.min),
             qdd_max: get(|l| l.acceleration.max),
         };
-        let envelope = Envelope::new(&limits, &names, settings.dt)?;
+        let legs = match def.hexapod_geometry() {
+            Some(_) => {
+                Some(
+                    RuntimeChain::new(def, Variant::Exact).map_err(|e| Error::LegCheck {
+                        chain: def.name().to_owned(),
+                        message: e.to_string(),
+                    })?,
+                )
+            }
+            None => None,
+        };
+        let envelope = Envelope::new(&limits, &names, settings.dt)?
+            .with_legs(legs.as_ref().and_then(|l| l.legs()));
         Ok(Washout {
             filters: Filters::new(&settings),
             desired: vec![(0.0, 0.0); names.len()],
@@ -784,7 +810,16 @@ impl Washout {
             roles,
             r: def.crp_offset(),
             gravity: def.gravity(),
+            legs,
+            fallbacks: 0,
         })
+    }
+
+    /// Steps whose command the safety check refused and replaced by
+    /// braking (or that had no usable state or reference), since
+    /// construction.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks
     }
 
     /// The settings.
@@ -831,17 +866,25 @@ impl Washout {
             (Some(_), None) => yaw,
             _ => 0.0,
         };
-        let hex_rates = [w_hp[0], w_hp[1], yaw - yaw_drive];
-        let (platform, tilt_body) = if lay.yaw_above {
-            let turn = |v: [f64; 2]| [c_d * v[0] - s_d * v[1], s_d * v[0] + c_d * v[1]];
-            let back = |v: [f64; 2]| [c_d * v[0] + s_d * v[1], -s_d * v[0] + c_d * v[1]];
-            let p = turn([hex_rates[0], hex_rates[1]]);
-            ([p[0], p[1], hex_rates[2]], back(tilt_rate))
+        // The hexapod's platform rates: the body rates less the yaw-drive's
+        // share. Above the hexapod the drive turns the cabin on the platform,
+        // `ω = Rz(ψ_d)ᵀ ω_hex + ψ̇_d e_z`; below it the drive's axis is the
+        // platform's `e_z` in the inertial frame, whose Euler rate is `ψ̇_d`.
+        let mut euler = if hex.is_none() {
+            [0.0; 3]
+        } else if lay.yaw_above {
+            let p = [c_d * w_hp[0] - s_d * w_hp[1], s_d * w_hp[0] + c_d * w_hp[1]];
+            euler_rates(phi, theta, [p[0], p[1], yaw - yaw_drive])
         } else {
-            (hex_rates, tilt_rate)
+            let mut e = euler_rates(phi, theta, [w_hp[0], w_hp[1], yaw]);
+            e[2] -= yaw_drive;
+            e
         };
-        let euler = euler_rates(phi, theta, platform);
-        let omega = [w_hp[0] + tilt_body[0], w_hp[1] + tilt_body[1], yaw];
+        // Plus the tilt rates (Euler rates of the platform frame's roll and pitch).
+        euler[0] += tilt_rate[0];
+        euler[1] += tilt_rate[1];
+        // The body rates this commands (what the lever arm sees).
+        let omega = body_rates(phi, theta, euler, psi_d, yaw_drive, lay.yaw_above);
         let omega_dot: [f64; 3] = std::array::from_fn(|c| (omega[c] - f.omega[c]) / dt);
         f.omega = omega;
         // 3. Lever arm of the cabin's rotation at the head.
@@ -948,6 +991,38 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// Body rates of the cabin for the hexapod's Euler rates `euler` at roll
+/// `phi`, pitch `theta` and the yaw-drive's angle `psi_d` and rate
+/// `yaw_drive`, from `S(ω) = R_IBᵀ Ṙ_IB` of the two layouts: below the
+/// hexapod, `ω = W(φ, θ) [φ̇, θ̇, ψ̇ + ψ̇_d]`; above it,
+/// `ω = Rz(ψ_d)ᵀ W(φ, θ) [φ̇, θ̇, ψ̇] + ψ̇_d e_z`, with
+/// `W(φ, θ) d = [d₀ − sθ d₂, cφ d₁ + sφ cθ d₂, −sφ d₁ + cφ cθ d₂]`.
+fn body_rates(
+    phi: f64,
+    theta: f64,
+    euler: [f64; 3],
+    psi_d: f64,
+    yaw_drive: f64,
+    yaw_above: bool,
+) -> [f64; 3] {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let w = |d: [f64; 3]| {
+        [
+            d[0] - st * d[2],
+            cf * d[1] + sf * ct * d[2],
+            -sf * d[1] + cf * ct * d[2],
+        ]
+    };
+    if yaw_above {
+        let h = w(euler);
+        let (s, c) = psi_d.sin_cos();
+        [c * h[0] + s * h[1], -s * h[0] + c * h[1], h[2] + yaw_drive]
+    } else {
+        w([euler[0], euler[1], euler[2] + yaw_drive])
+    }
+}
+
 /// Euler rates `[φ̇, θ̇, ψ̇]` of the hexapod for platform rates `w`: the
 /// inverse of `ω = [φ̇ − sθ ψ̇, cφ θ̇ + sφ cθ ψ̇, −sφ θ̇ + cφ cθ ψ̇]`.
 fn euler_rates(phi: f64, theta: f64, w: [f64; 3]) -> [f64; 3] {
@@ -971,6 +1046,7 @@ impl MotionCueing for Washout {
                 expected: n,
                 got: state.dof(),
             };
+            self.fallbacks += 1;
             return Command::new(&u[..n], fallback(reason, FallbackAction::Zero), 0, 0);
         }
         let reason = match reference.first() {
@@ -982,6 +1058,7 @@ impl MotionCueing for Washout {
         };
         if let Some(reason) = reason {
             self.envelope.brake(state, &mut u[..n]);
+            self.fallbacks += 1;
             return Command::new(&u[..n], fallback(reason, FallbackAction::Brake), 0, 0);
         }
         let mut a = [0.0; MAX_DOF];
@@ -997,10 +1074,12 @@ impl MotionCueing for Washout {
             };
         }
         self.envelope.clamp(&mut u[..n]);
-        if self.envelope.is_admissible(state, &u[..n]) {
+        let legs = self.legs.as_ref().and_then(|l| l.legs());
+        if self.envelope.is_safe(legs, state, &u[..n]) {
             Command::new(&u[..n], Status::Solved, 0, 0)
         } else {
             self.envelope.brake(state, &mut u[..n]);
+            self.fallbacks += 1;
             Command::new(
                 &u[..n],
                 fallback(FallbackReason::UnsafeCommand, FallbackAction::Brake),
@@ -1067,6 +1146,47 @@ mod tests {
             last = r;
         }
         assert!((t.angle - target).abs() < 1e-9, "{}", t.angle);
+    }
+
+    /// `body_rates` is `S(ω) = R_IBᵀ Ṙ_IB` of `attitude`, by central
+    /// differences of the rotation along the rates (error O(h²) ≈ 1e-10),
+    /// with the yaw-drive below and above the hexapod.
+    #[test]
+    fn body_rates_are_those_of_the_composed_rotation() {
+        let (angles, rates) = ([0.2, 0.3, -0.25, 0.4], [0.7, -0.5, 0.3, -0.6]);
+        for yaw_above in [false, true] {
+            let lay = Layout {
+                rails: None,
+                yaw_drive: Some(0),
+                hexapod: Some([1, 2, 3, 4, 5, 6]),
+                yaw_above,
+                rails_on_yaw: false,
+            };
+            let at = |t: f64| {
+                let a: [f64; 4] = std::array::from_fn(|i| angles[i] + rates[i] * t);
+                attitude(a[0], a[1], a[2], a[3], lay)
+            };
+            let h = 1e-5;
+            let (r, plus, minus) = (at(0.0), at(h), at(-h));
+            // S = Rᵀ Ṙ, Ṙ by central differences.
+            let s: [[f64; 3]; 3] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    (0..3)
+                        .map(|k| r[k][i] * (plus[k][j] - minus[k][j]) / (2.0 * h))
+                        .sum()
+                })
+            });
+            let want = [s[2][1], s[0][2], s[1][0]];
+            let [psi_d, phi, theta, _] = angles;
+            let euler = [rates[1], rates[2], rates[3]];
+            let got = body_rates(phi, theta, euler, psi_d, rates[0], yaw_above);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-9,
+                    "{yaw_above} {c}: {got:?} {want:?}"
+                );
+            }
+        }
     }
 
     /// `euler_rates` inverts the corrected eq. (4).

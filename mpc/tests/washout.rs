@@ -3,29 +3,16 @@
 //! violation, inside 95 % of every range on every preset and built-in
 //! scenario), the `[washout]` table and the tuning itself.
 
+mod common;
+
 use std::path::Path;
 
+use common::{global_washout, REST};
 use kinematics_gen::{parse_config, Preset, Variant};
 use mpc::{
     presets, simulate, tune_washout, MotionCueing, Scenario, State, TuningSettings, Washout,
     WashoutSettings, WashoutSettingsBuilder,
 };
-
-const REST: [f64; 6] = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
-
-/// The global tuning a preset's config ships.
-fn global(preset: Preset, dt: f64) -> WashoutSettings {
-    let file = format!("{}.toml", preset.name());
-    assert!(
-        preset.toml().contains("\n[washout]\n"),
-        "{preset}: every preset config carries a [washout] table"
-    );
-    WashoutSettingsBuilder::from_config(preset.toml(), Path::new(&file))
-        .unwrap()
-        .dt(dt)
-        .build()
-        .unwrap()
-}
 
 /// With the committed global tuning, the washout never falls back and
 /// never leaves a limit on any preset and built-in scenario, and its peak
@@ -39,7 +26,7 @@ fn global_tuning_stays_inside_the_workspace() {
         let plant = presets::chain(preset, Variant::Exact);
         for &scenario in Scenario::ALL {
             let reference = scenario.reference(dt).unwrap();
-            let mut w = Washout::new(&def, global(preset, dt)).unwrap();
+            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
             let sim = simulate(
                 plant,
                 &mut w,
@@ -239,10 +226,92 @@ fn tuning_improves_its_objective_within_its_constraints() {
 fn rest_gives_no_motion() {
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let mut w = Washout::new(&def, global(preset, 0.01)).unwrap();
+        let mut w = Washout::new(&def, global_washout(preset, 0.01)).unwrap();
         let state = State::neutral(def.dofs().len()).unwrap();
         for _ in 0..10 {
             assert!(w.step(&state, &[REST]).qdd().iter().all(|&u| u == 0.0));
+        }
+    }
+}
+
+/// Peak `|angle|` of DoF `name` over a run, rad.
+fn peak(sim: &mpc::Simulation, def: &kinematics_gen::Chain, name: &str) -> f64 {
+    let i = def.dofs().iter().position(|d| d.name == name).unwrap();
+    sim.records()
+        .iter()
+        .map(|r| r.q[i].abs())
+        .fold(0.0, f64::max)
+}
+
+/// The shipped tuning's sustained cue at 20 Hz (issue 21), on every preset:
+/// in braking (the built-in 0.8 g stop and a 0.36 g stop from 100 km/h,
+/// `data/drives/long-braking.csv`) the pitch reaches 5° and the f_x RMSE is
+/// at most 0.93 of doing nothing (the RMS of the reference's f_x); in the
+/// corner the roll reaches 3°; no fallback, no violation. On the Ruby and
+/// Sapphire Space the rails carry the corner's and lane change's low
+/// frequencies: at least 30 % of their range.
+#[test]
+fn shipped_tuning_renders_sustained_cues() {
+    let dt = 0.05;
+    let csv = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/drives/long-braking.csv"
+    );
+    let long = mpc::read_reference_csv(csv, dt).unwrap();
+    for &preset in Preset::ALL {
+        let def = preset.chain();
+        let plant = presets::chain(preset, Variant::Exact);
+        let drives = [
+            ("braking", Scenario::Braking.reference(dt).unwrap()),
+            ("long braking", long.clone()),
+            ("corner", Scenario::Corner.reference(dt).unwrap()),
+            ("lane change", Scenario::LaneChange.reference(dt).unwrap()),
+        ];
+        for (name, reference) in &drives {
+            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
+            let sim = simulate(
+                plant,
+                &mut w,
+                reference.samples(),
+                &State::neutral(plant.dof()).unwrap(),
+            );
+            let m = sim.metrics();
+            assert_eq!((m.fallbacks, m.limit_violations), (0, 0), "{preset} {name}");
+            let rails = def
+                .dofs()
+                .iter()
+                .position(|d| d.name == "x_d")
+                .map(|x| m.workspace_use[x].max(m.workspace_use[x + 1]));
+            let do_nothing = (reference.samples().iter().map(|r| r[0] * r[0]).sum::<f64>()
+                / reference.samples().len() as f64)
+                .sqrt();
+            let (pitch, roll) = (peak(&sim, &def, "theta"), peak(&sim, &def, "phi"));
+            println!(
+                "{preset} {name}: pitch {:.2}°, roll {:.2}°, f_x RMSE {:.3} ({:.3} of do-nothing {:.3}), rails {rails:?}",
+                pitch.to_degrees(),
+                roll.to_degrees(),
+                m.rmse[0],
+                m.rmse[0] / do_nothing,
+                do_nothing
+            );
+            match *name {
+                "braking" | "long braking" => {
+                    assert!(pitch >= 5f64.to_radians(), "{preset} {name}: pitch {pitch}");
+                    assert!(
+                        m.rmse[0] <= 0.93 * do_nothing,
+                        "{preset} {name}: {}",
+                        m.rmse[0]
+                    );
+                }
+                _ => {
+                    if *name == "corner" {
+                        assert!(roll >= 3f64.to_radians(), "{preset} {name}: roll {roll}");
+                    }
+                    if let Some(rails) = rails {
+                        assert!(rails >= 0.3, "{preset} {name}: rails {rails}");
+                    }
+                }
+            }
         }
     }
 }
