@@ -509,7 +509,8 @@ impl CostFunction for Problem<'_> {
 }
 
 /// Tunes the washout of chain `def` (driving `plant`, its model) on the
-/// `references` (each run from the neutral state), starting from `start`,
+/// `references` (each run from the neutral state), starting from `start`
+/// (each tuned parameter clamped into its search range),
 /// within the budget and constraints of `tuning` (see the module docs);
 /// `progress(evaluations, best)` is called after every evaluation.
 ///
@@ -534,6 +535,15 @@ pub fn tune_washout(
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Tuning, Error> {
     let params = Param::used_by(def);
+    // A start outside the search ranges (a table tuned with other bounds)
+    // is moved to the nearest point inside, so the result is inside them.
+    let mut inside = start.to_builder();
+    for p in &params {
+        let (lo, hi) = p.bounds();
+        let current = inside.clone().build()?;
+        inside = p.set(inside, &current, p.get(&current).clamp(lo, hi));
+    }
+    let start = &inside.build()?;
     let x0: Vec<f64> = params.iter().map(|p| p.coordinate(p.get(start))).collect();
     let problem = Problem {
         def,

@@ -129,3 +129,42 @@ proptest! {
         prop_assert_eq!(washout.fallbacks(), m.fallbacks);
     }
 }
+
+/// The check is exercised: with the untuned defaults, a hard drive (a
+/// 1.2 g stop after 1 s, with a 1.2 g lateral sine and a 1.5 rad/s yaw
+/// sine) runs into the end stops on every preset, so commands are
+/// refused, braked and counted, and still nothing leaves a limit.
+#[test]
+fn refused_commands_brake_inside_the_workspace() {
+    let refs: Vec<[f64; 6]> = (0..STEPS)
+        .map(|k| {
+            let t = k as f64 * DT;
+            let stop = if t >= 1.0 { -EXTREME[0] } else { 0.0 };
+            [
+                stop,
+                EXTREME[1] * t.sin(),
+                9.81,
+                0.0,
+                0.0,
+                EXTREME[5] * (0.7 * t).sin(),
+            ]
+        })
+        .collect();
+    for &preset in Preset::ALL {
+        let def = preset.chain();
+        let plant = presets::chain(preset, Variant::Exact);
+        let settings = WashoutSettings::builder().dt(DT).build().unwrap();
+        let mut washout = Washout::new(&def, settings).unwrap();
+        let sim = simulate(
+            plant,
+            &mut washout,
+            &refs,
+            &State::neutral(plant.dof()).unwrap(),
+        );
+        let m = sim.metrics();
+        println!("{preset}: {} fallbacks", m.fallbacks);
+        assert!(m.fallbacks > 0, "{preset}");
+        assert_eq!(washout.fallbacks(), m.fallbacks, "{preset}");
+        assert_eq!(m.limit_violations, 0, "{preset}");
+    }
+}
