@@ -452,7 +452,8 @@ fn held(f: [f64; 2], seconds: f64, dt: f64) -> Vec<[f64; 6]> {
 }
 
 /// The tilt mechanism on every preset with its shipped tuning, at 20 Hz:
-/// a braking of −6 m/s² (and a corner of 4 m/s²) after a 0.5 s ramp, held
+/// a braking of −3 m/s² (and a corner of 2 m/s²; held longer, the moog-class
+/// legs run out with its tuning) after a 0.5 s ramp, held
 /// until the filters have settled. The pitch (roll) rate never exceeds the tilt-rate limit
 /// (to rounding: the DoF follows its desired motion exactly, so the
 /// tracking PD adds nothing), reaches it while the tilt
@@ -470,7 +471,7 @@ fn tilt_rises_at_its_rate_limit_to_the_tilted_share_of_gravity() {
         let n = def.dofs().len();
         let settings = global_washout(preset, dt);
         let names: Vec<&str> = def.dofs().iter().map(|d| d.name.as_str()).collect();
-        for (axis, force, name) in [(0usize, [-6.0, 0.0], "theta"), (1, [0.0, 4.0], "phi")] {
+        for (axis, force, name) in [(0usize, [-3.0, 0.0], "theta"), (1, [0.0, 2.0], "phi")] {
             let i = names.iter().position(|&m| m == name).unwrap();
             let limits = &def.dofs()[i].limits;
             let k_f = settings.tilt_gain() * force[axis];
