@@ -47,8 +47,9 @@ fn corner_on_every_preset() {
     // Measured (release, this machine, default settings): rti 1.023 /
     // 1.098 / 0.224 (Ruby Space 0.765 before its hexapod had legs: the leg
     // rows keep combined poses inside the stroke), washout with each
-    // preset's global tuning (re-tuned with the legs) 1.644 / 1.585 /
-    // 1.598 m/s² (the untuned hexapod-only washout before it:
+    // preset's global tuning 1.482 / 1.635 / 1.560 m/s² (issue 21: with
+    // the tilt reaching the platform and the legs checked, re-tuned;
+    // before it 1.644 / 1.585 / 1.598; the untuned hexapod-only washout before that:
     // 1.722 / 1.722 / 1.641, with 13-65 fallbacks per run). (Before false
     // rotation was held below 3°/s about every axis and the jerk and error
     // rate were charged: 0.899 / 0.640 / 0.138, bought with yaw the driver
@@ -60,7 +61,7 @@ fn corner_on_every_preset() {
     ] {
         let (rti, washout) = (get(p, CueMode::Rti), get(p, CueMode::Washout));
         assert!(rti < rti_bound, "{p}: rti f rmse {rti}");
-        assert!(washout < 1.93, "{p}: washout f rmse {washout}");
+        assert!(washout < 1.8, "{p}: washout f rmse {washout}");
         assert!(rti < washout, "{p}: rti {rti} must beat washout {washout}");
     }
     // The headline on the ±180° yaw-drive system: ignoring the CRP offset
