@@ -3,29 +3,16 @@
 //! violation, inside 95 % of every range on every preset and built-in
 //! scenario), the `[washout]` table and the tuning itself.
 
+mod common;
+
 use std::path::Path;
 
-use kinematics_gen::{parse_config, Preset, Variant};
+use common::{global_washout, REST};
+use kinematics_gen::{parse_config, Preset, Stage, Variant};
 use mpc::{
     presets, simulate, tune_washout, MotionCueing, Scenario, State, TuningSettings, Washout,
     WashoutSettings, WashoutSettingsBuilder,
 };
-
-const REST: [f64; 6] = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
-
-/// The global tuning a preset's config ships.
-fn global(preset: Preset, dt: f64) -> WashoutSettings {
-    let file = format!("{}.toml", preset.name());
-    assert!(
-        preset.toml().contains("\n[washout]\n"),
-        "{preset}: every preset config carries a [washout] table"
-    );
-    WashoutSettingsBuilder::from_config(preset.toml(), Path::new(&file))
-        .unwrap()
-        .dt(dt)
-        .build()
-        .unwrap()
-}
 
 /// With the committed global tuning, the washout never falls back and
 /// never leaves a limit on any preset and built-in scenario, and its peak
@@ -39,7 +26,7 @@ fn global_tuning_stays_inside_the_workspace() {
         let plant = presets::chain(preset, Variant::Exact);
         for &scenario in Scenario::ALL {
             let reference = scenario.reference(dt).unwrap();
-            let mut w = Washout::new(&def, global(preset, dt)).unwrap();
+            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
             let sim = simulate(
                 plant,
                 &mut w,
@@ -239,10 +226,110 @@ fn tuning_improves_its_objective_within_its_constraints() {
 fn rest_gives_no_motion() {
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let mut w = Washout::new(&def, global(preset, 0.01)).unwrap();
+        let mut w = Washout::new(&def, global_washout(preset, 0.01)).unwrap();
         let state = State::neutral(def.dofs().len()).unwrap();
         for _ in 0..10 {
             assert!(w.step(&state, &[REST]).qdd().iter().all(|&u| u == 0.0));
         }
     }
+}
+
+/// Peak cabin pitch and roll over a run, rad: `−asin` and `asin` of the x
+/// and y entries of the bottom row of `R_IB` (the hexapod's for a
+/// yaw-drive below it; turned by the drive's angle for one above it, the
+/// Sapphire Space, whose cabin tilts by a mix of the hexapod's roll and
+/// pitch when the drive has turned).
+fn peak_tilt(sim: &mpc::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
+    let at = |n: &str| def.dofs().iter().position(|d| d.name == n);
+    let stage = |k: Stage| def.stages().iter().position(|s| *s == k);
+    let above = stage(Stage::YawDrive) > stage(Stage::Hexapod);
+    let (phi, theta, drive) = (at("phi").unwrap(), at("theta").unwrap(), at("psi_d"));
+    sim.records().iter().fold((0.0f64, 0.0f64), |(p, r), rec| {
+        let sf = rec.q[phi].sin();
+        let (st, ct) = rec.q[theta].sin_cos();
+        let row = [-st, ct * sf];
+        let (s, c) = match drive {
+            Some(i) if above => rec.q[i].sin_cos(),
+            _ => (0.0, 1.0),
+        };
+        let (x, y) = (row[0] * c + row[1] * s, -row[0] * s + row[1] * c);
+        (p.max(x.asin().abs()), r.max(y.asin().abs()))
+    })
+}
+
+/// The shipped tuning's sustained cue at 20 Hz (issue 21), on every preset:
+/// in braking (the built-in 0.8 g stop and a 0.36 g stop from 100 km/h,
+/// `data/drives/long-braking.csv`) the cabin's pitch reaches 5° and the f_x RMSE is
+/// at most 0.93 of doing nothing (the RMS of the reference's f_x); in the
+/// corner its roll reaches 3°; no fallback, no violation (the lane change
+/// too). The rails' use is printed, not asserted: the tunings do not give
+/// the rails 30 % (docs/RESULTS.md, "Issue 21").
+#[test]
+fn shipped_tuning_renders_sustained_cues() {
+    let dt = 0.05;
+    let csv = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/drives/long-braking.csv"
+    );
+    let long = mpc::read_reference_csv(csv, dt).unwrap();
+    let mut missed = Vec::new();
+    for &preset in Preset::ALL {
+        let def = preset.chain();
+        let plant = presets::chain(preset, Variant::Exact);
+        let drives = [
+            ("braking", Scenario::Braking.reference(dt).unwrap()),
+            ("long braking", long.clone()),
+            ("corner", Scenario::Corner.reference(dt).unwrap()),
+            ("lane change", Scenario::LaneChange.reference(dt).unwrap()),
+        ];
+        for (name, reference) in &drives {
+            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
+            let sim = simulate(
+                plant,
+                &mut w,
+                reference.samples(),
+                &State::neutral(plant.dof()).unwrap(),
+            );
+            let m = sim.metrics();
+            assert_eq!((m.fallbacks, m.limit_violations), (0, 0), "{preset} {name}");
+            let rails = def
+                .dofs()
+                .iter()
+                .position(|d| d.name == "x_d")
+                .map(|x| m.workspace_use[x].max(m.workspace_use[x + 1]));
+            let do_nothing = (reference.samples().iter().map(|r| r[0] * r[0]).sum::<f64>()
+                / reference.samples().len() as f64)
+                .sqrt();
+            let (pitch, roll) = peak_tilt(&sim, &def);
+            println!(
+                "{preset} {name}: pitch {:.2}°, roll {:.2}°, f_x RMSE {:.3} ({:.3} of do-nothing {:.3}), rails {rails:?}",
+                pitch.to_degrees(),
+                roll.to_degrees(),
+                m.rmse[0],
+                m.rmse[0] / do_nothing,
+                do_nothing
+            );
+            let mut check = |ok: bool, what: String| {
+                if !ok {
+                    missed.push(format!("{preset} {name}: {what}"));
+                }
+            };
+            match *name {
+                "braking" | "long braking" => {
+                    check(
+                        pitch >= 5f64.to_radians(),
+                        format!("pitch {:.2}°", pitch.to_degrees()),
+                    );
+                    let ratio = m.rmse[0] / do_nothing;
+                    check(ratio <= 0.93, format!("f_x RMSE {ratio:.3} of do-nothing"));
+                }
+                "corner" => check(
+                    roll >= 3f64.to_radians(),
+                    format!("roll {:.2}°", roll.to_degrees()),
+                ),
+                _ => {}
+            }
+        }
+    }
+    assert!(missed.is_empty(), "targets missed: {missed:#?}");
 }
