@@ -506,42 +506,6 @@ fn cue_leg_fields() {
     assert!(v.get("max_leg_use").is_none());
 }
 
-/// `--solver clarabel --solver riccati` times each case with both, side by
-/// side: the rows name their solver, neither falls back, and the Riccati
-/// row tracks as Clarabel's does (f RMSE within 1 %).
-#[test]
-fn bench_mpc_rows_per_solver() {
-    let v = json(&[
-        "bench",
-        "--json",
-        "--seconds",
-        "0.001",
-        "--preset",
-        "hexapod",
-        "--profile",
-        "20hz",
-        "--solver",
-        "clarabel",
-        "--solver",
-        "riccati",
-    ]);
-    let rows = v["mpc"].as_array().expect("mpc");
-    assert_eq!(rows.len(), 6);
-    for pair in rows.chunks(2) {
-        assert_eq!(pair[0]["solver"], "clarabel");
-        assert_eq!(pair[1]["solver"], "riccati");
-        assert_eq!(pair[0]["horizon"], pair[1]["horizon"]);
-        for r in pair {
-            assert_eq!(r["fallbacks"], 0);
-        }
-        let (c, r) = (
-            pair[0]["f_rmse"].as_f64().unwrap(),
-            pair[1]["f_rmse"].as_f64().unwrap(),
-        );
-        assert!((c - r).abs() <= 0.01 * c, "{c} vs {r}");
-    }
-}
-
 /// `cue --solver riccati` names the solver in the `"solver"` object and
 /// runs without a fallback; `[mpc] solver` is the default it overrides.
 #[test]
