@@ -495,11 +495,7 @@ impl RiccatiSolver {
         for (k, s) in qp.stages.iter().enumerate() {
             let si = &self.index[k];
             for (i, kind) in si.kinds.iter().enumerate() {
-                let slack = match *kind {
-                    Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
-                    Kind::Quad(q) => s.quads[q].slack,
-                    Kind::Slack(_) => None,
-                };
+                let slack = slack_of(s, *kind);
                 if let Some((j, c)) = slack.filter(|&(_, c)| c > 0.0) {
                     let need = self.rp[si.first + i] / c;
                     let slot = &mut self.zeta[si.zeta + j];
@@ -525,11 +521,7 @@ impl RiccatiSolver {
             for (j, &p) in s.penalties.iter().enumerate() {
                 let mut rest = p;
                 for (i, kind) in si.kinds.iter().enumerate() {
-                    let slack = match *kind {
-                        Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
-                        Kind::Quad(q) => s.quads[q].slack,
-                        Kind::Slack(_) => None,
-                    };
+                    let slack = slack_of(s, *kind);
                     if let Some((jj, c)) = slack {
                         if jj == j {
                             rest -= self.lambda[si.first + i] * c;
@@ -598,39 +590,9 @@ impl RiccatiSolver {
                 zeta[j] = p;
                 objective += p * self.zeta[si.zeta + j];
             }
-            for (i, kind) in si.kinds.iter().enumerate() {
-                let l = self.lambda[si.first + i];
-                match *kind {
-                    Kind::Upper(r) | Kind::Lower(r) => {
-                        let row = &s.rows[r];
-                        let sign = if matches!(kind, Kind::Upper(_)) {
-                            1.0
-                        } else {
-                            -1.0
-                        };
-                        for (&c, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
-                            rd[c] += sign * l * v;
-                        }
-                        if let Some((j, c)) = row.slack {
-                            zeta[j] -= l * c;
-                        }
-                    }
-                    Kind::Quad(qi) => {
-                        let q = &s.quads[qi];
-                        let w = self.quad_w[self.quad_first[k] + qi];
-                        for (&c, &v) in s.index[q.v.range()].iter().zip(&s.value[q.v.range()]) {
-                            rd[c] += 2.0 * l * w * v;
-                        }
-                        for (&c, &v) in s.index[q.d.range()].iter().zip(&s.value[q.d.range()]) {
-                            rd[c] -= l * v;
-                        }
-                        if let Some((j, c)) = q.slack {
-                            zeta[j] -= l * c;
-                        }
-                    }
-                    Kind::Slack(j) => zeta[j] -= l,
-                }
-            }
+            let w = &self.quad_w[self.quad_first[k]..];
+            let lambda = &self.lambda[si.first..si.first + si.kinds.len()];
+            add_gradients(s, si, w, lambda, rd, zeta);
         }
         self.objective = objective;
         // Dynamics residuals and the full dual residual with `π`
@@ -913,43 +875,8 @@ impl RiccatiSolver {
             g.copy_from_slice(&self.rd_z[k * nz..(k + 1) * nz]);
             let zg = &mut self.zeta_grad[si.zeta..si.zeta + s.penalties.len()];
             zg.copy_from_slice(&self.rd_zeta[si.zeta..si.zeta + s.penalties.len()]);
-            for (i, kind) in si.kinds.iter().enumerate() {
-                let gm = self.rhs[si.first + i];
-                match *kind {
-                    Kind::Upper(r) | Kind::Lower(r) => {
-                        let row = &s.rows[r];
-                        let sign = if matches!(kind, Kind::Upper(_)) {
-                            1.0
-                        } else {
-                            -1.0
-                        };
-                        axpy_sparse(
-                            &s.index[row.a.range()],
-                            &s.value[row.a.range()],
-                            sign * gm,
-                            g,
-                        );
-                        if let Some((j, c)) = row.slack {
-                            zg[j] -= gm * c;
-                        }
-                    }
-                    Kind::Quad(qi) => {
-                        let q = &s.quads[qi];
-                        let w = quad_w[qi];
-                        axpy_sparse(
-                            &s.index[q.v.range()],
-                            &s.value[q.v.range()],
-                            2.0 * w * gm,
-                            g,
-                        );
-                        axpy_sparse(&s.index[q.d.range()], &s.value[q.d.range()], -gm, g);
-                        if let Some((j, c)) = q.slack {
-                            zg[j] -= gm * c;
-                        }
-                    }
-                    Kind::Slack(j) => zg[j] -= gm,
-                }
-            }
+            let rhs = &self.rhs[si.first..si.first + si.kinds.len()];
+            add_gradients(s, si, quad_w, rhs, g, zg);
             for j in 0..s.penalties.len() {
                 let f = -zg[j] / self.zeta_pivot[si.zeta + j];
                 coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
@@ -1178,6 +1105,63 @@ fn shift_interior(v: &mut [f64]) {
         for x in v.iter_mut() {
             *x += 1.0 - min;
         }
+    }
+}
+
+/// `gz ← gz + Σ w_i ∇_z g_i` and `gzeta ← gzeta + Σ w_i ∇_ζ g_i` over a
+/// stage's inequalities (`w` in their order; `quad_w` the stage's
+/// quadratic rows' `vᵀz + v0`).
+fn add_gradients(
+    s: &Stage,
+    si: &StageIndex,
+    quad_w: &[f64],
+    w: &[f64],
+    gz: &mut [f64],
+    gzeta: &mut [f64],
+) {
+    for (kind, &wi) in si.kinds.iter().zip(w) {
+        match *kind {
+            Kind::Upper(r) | Kind::Lower(r) => {
+                let row = &s.rows[r];
+                let sign = if matches!(kind, Kind::Upper(_)) {
+                    1.0
+                } else {
+                    -1.0
+                };
+                axpy_sparse(
+                    &s.index[row.a.range()],
+                    &s.value[row.a.range()],
+                    sign * wi,
+                    gz,
+                );
+                if let Some((j, c)) = row.slack {
+                    gzeta[j] -= wi * c;
+                }
+            }
+            Kind::Quad(qi) => {
+                let q = &s.quads[qi];
+                axpy_sparse(
+                    &s.index[q.v.range()],
+                    &s.value[q.v.range()],
+                    2.0 * quad_w[qi] * wi,
+                    gz,
+                );
+                axpy_sparse(&s.index[q.d.range()], &s.value[q.d.range()], -wi, gz);
+                if let Some((j, c)) = q.slack {
+                    gzeta[j] -= wi * c;
+                }
+            }
+            Kind::Slack(j) => gzeta[j] -= wi,
+        }
+    }
+}
+
+/// The slack an inequality relaxes, with its coefficient.
+fn slack_of(s: &Stage, kind: Kind) -> Option<(usize, f64)> {
+    match kind {
+        Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
+        Kind::Quad(q) => s.quads[q].slack,
+        Kind::Slack(_) => None,
     }
 }
 
