@@ -133,6 +133,22 @@ def test_mpc_closed_loop_on_braking():
     assert np.corrcoef(f, reference)[0, 1] > 0.7  # measured 0.77 (preview: the MPC leans in early)
 
 
+def test_mpc_solver_keyword():
+    """`solver="riccati"` is the `[mpc]` key: the same first command as
+    Clarabel's to 1e-4 of each acceleration range; an unknown solver is a
+    ValueError naming the choices."""
+    ch = cuegen.Chain.preset("sapphire-space")
+    n = ch.dof
+    rest, _ = ch.eval(np.zeros(n), np.zeros(n), np.zeros(n))
+    ref = np.tile(rest, (40, 1))
+    ref[:, 0] -= 3.0
+    cmds = [cuegen.Mpc(ch, solver=s).step(np.zeros(n), np.zeros(n), ref) for s in ("clarabel", "riccati")]
+    assert all(c.status == "solved" for c in cmds)
+    np.testing.assert_allclose(cmds[0].qdd, cmds[1].qdd, rtol=0, atol=1e-3)  # 1e-4 of the ranges (about 10 m/s²)
+    with pytest.raises(ValueError, match="riccati"):
+        cuegen.Mpc(ch, solver="osqp")
+
+
 def test_mpc_settings_are_the_mpc_table():
     ch = cuegen.Chain.preset("hexapod")
     mpc = cuegen.Mpc(ch, horizon=20, blocking="uniform", weights={"specific_force": [20, 20, 10], "input": 0.1},
