@@ -192,9 +192,12 @@ def test_mpc_errors():
 
 
 def without_timings(summary):
+    """The summary without what the wall clock decides: step times, and the
+    steps that took longer than dt (a loaded machine misses some)."""
     s = json.loads(json.dumps(summary))
     for key in ("step_us_p50", "step_us_p99", "step_us_max"):
         s["solver"].pop(key)
+    s.pop("deadline_misses")
     return s
 
 
