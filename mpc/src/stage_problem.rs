@@ -58,7 +58,9 @@ pub(crate) struct StageProblem {
     refs: Vec<[f64; 6]>,
     e_prev: [f64; 6],
     input_rows: Vec<RowId>,
-    state_rows: Vec<Option<(SlackId, Option<RowId>, RowId)>>,
+    /// Per node and DoF: the position row (boxed DoFs only) and the
+    /// velocity row.
+    state_rows: Vec<(Option<RowId>, RowId)>,
     rotation: Vec<Option<(SlackId, RowId)>>,
     rotation_limit: f64,
     terminal: Vec<Option<[QuadId; 2]>>,
@@ -147,7 +149,7 @@ impl StageProblem {
                     .is_boxed(i)
                     .then(|| b.row(k, &[q(i)], Some((xi, 1.0))));
                 let velocity = b.row(k, &[qd(i)], Some((xi, 1.0)));
-                state_rows.push(Some((xi, position, velocity)));
+                state_rows.push((position, velocity));
                 if k == m {
                     terminal.push(
                         envelope
@@ -247,26 +249,23 @@ impl StageProblem {
     /// DoFs' terminal conditions.
     fn write_fixed_rows(&mut self) {
         let n = self.n;
-        let m = self.durations.len();
         for (r, &id) in self.input_rows.iter().enumerate() {
             let (a, lo, hi) = self.qp.row_mut(id);
             a[0] = 1.0;
             (*lo, *hi) = self.envelope_bounds[r % n].qdd;
         }
-        for (r, rows) in self.state_rows.iter().enumerate() {
+        for (r, &(position, velocity)) in self.state_rows.iter().enumerate() {
             let i = r % n;
             let (sq, sqd, _) = self.half_ranges[i];
             let b = self.envelope_bounds[i];
-            if let Some((_, position, velocity)) = rows {
-                if let Some(p) = position {
-                    let (a, lo, hi) = self.qp.row_mut(*p);
-                    a[0] = 1.0 / sq;
-                    (*lo, *hi) = (b.q.0 / sq, b.q.1 / sq);
-                }
-                let (a, lo, hi) = self.qp.row_mut(*velocity);
-                a[0] = 1.0 / sqd;
-                (*lo, *hi) = (b.qd.0 / sqd, b.qd.1 / sqd);
+            if let Some(p) = position {
+                let (a, lo, hi) = self.qp.row_mut(p);
+                a[0] = 1.0 / sq;
+                (*lo, *hi) = (b.q.0 / sq, b.q.1 / sq);
             }
+            let (a, lo, hi) = self.qp.row_mut(velocity);
+            a[0] = 1.0 / sqd;
+            (*lo, *hi) = (b.qd.0 / sqd, b.qd.1 / sqd);
         }
         // `(q̇/√(2a s_q))² ≤ (hi − q)/s_q + ξ` and `(q̇/√(2a s_q))² ≤ (q − lo)/s_q + ξ`.
         for (i, quads) in self.terminal.iter().enumerate() {
@@ -283,7 +282,6 @@ impl StageProblem {
                 *quad.e = edge / sq;
             }
         }
-        let _ = m;
     }
 
     /// Linearises the leg rows along `traj` (nodes from the current state).

@@ -405,12 +405,6 @@ impl RiccatiSolver {
                 let rt = s.settings.reduced_tolerance;
                 res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
             };
-            if std::env::var_os("QP_TRACE").is_some() {
-                eprintln!(
-                    "it {} p {res_p:.3e} d {res_d:.3e} gap {gap:.3e} mu {mu:.3e} obj {:.6e}",
-                    self.iterations, self.objective
-                );
-            }
             if self.iterations >= self.settings.max_iterations || stall >= STALL_STEPS {
                 return if reduced(self) {
                     Outcome::Reduced
@@ -424,9 +418,6 @@ impl RiccatiSolver {
                 return Outcome::Deadline;
             }
             if !self.factorise(qp) {
-                if std::env::var_os("QP_TRACE").is_some() {
-                    eprintln!("factorisation failed");
-                }
                 return Outcome::Failed(QpFailure::Numerical);
             }
             // Predictor.
@@ -458,9 +449,6 @@ impl RiccatiSolver {
             self.newton(qp);
             let alpha = self.step_length();
             stall = if alpha < MIN_STEP { stall + 1 } else { 0 };
-            if std::env::var_os("QP_TRACE").is_some() {
-                eprintln!("   alpha_aff {alpha_aff:.3e} sigma {sigma:.3e} alpha {alpha:.3e}");
-            }
             self.take_step(alpha);
             self.iterations += 1;
         }
