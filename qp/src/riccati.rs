@@ -41,6 +41,10 @@ pub struct Settings {
     /// The tolerance of a reduced-accuracy solution, accepted at the
     /// iteration limit or when the iterates stall.
     pub reduced_tolerance: f64,
+    /// Start from the last solution's multipliers (see
+    /// [`RiccatiSolver::solve`]); a warm start that fails is retried
+    /// cold.
+    pub warm_start: bool,
 }
 
 impl Default for Settings {
@@ -49,6 +53,7 @@ impl Default for Settings {
             max_iterations: 60,
             tolerance: 1e-7,
             reduced_tolerance: 1e-5,
+            warm_start: true,
         }
     }
 }
@@ -96,6 +101,16 @@ const STALL_STEPS: u32 = 3;
 /// (no cancellation when a row is active); larger ones (the legs') by one
 /// rank-1 update, which costs `O(columns²)` instead of `O(rows² · nnz²)`.
 const PAIRWISE_MEMBERS: usize = 4;
+
+/// The warm start (measured on the urban, braking, corner, lane-change
+/// and slalom drives of every preset at 100 Hz: about half the
+/// iterations of the cold start; larger complementarity targets or
+/// smaller floors failed more QPs): the slacks' margin above their
+/// smallest admissible value, the multipliers' floor and the
+/// complementarity `t λ` that every pair starts at or above.
+const WARM_SLACK_MARGIN: f64 = 1e-2;
+const WARM_MULTIPLIER_FLOOR: f64 = 1e-3;
+const WARM_COMPLEMENTARITY: f64 = 3e-2;
 
 /// Fraction of the way to the boundary that a step may go.
 const STEP_FRACTION: f64 = 0.995;
@@ -165,6 +180,10 @@ pub struct RiccatiSolver {
     arena: Vec<(usize, f64)>,
     iterations: u32,
     objective: f64,
+    /// Multipliers of the last solution, and whether there is one.
+    warm_lambda: Vec<f64>,
+    warm_valid: bool,
+    retried_cold: bool,
 }
 
 impl RiccatiSolver {
@@ -307,6 +326,9 @@ impl RiccatiSolver {
             arena: Vec::with_capacity(max_arena),
             iterations: 0,
             objective: 0.0,
+            warm_lambda: vec![0.0; m],
+            warm_valid: false,
+            retried_cold: false,
         }
     }
 
@@ -367,6 +389,12 @@ impl RiccatiSolver {
         self.iterations
     }
 
+    /// Whether the last solve's warm start failed and it was solved again
+    /// from the cold start.
+    pub fn retried_cold(&self) -> bool {
+        self.retried_cold
+    }
+
     /// Objective of the last iterate.
     pub fn objective(&self) -> f64 {
         self.objective
@@ -374,11 +402,31 @@ impl RiccatiSolver {
 
     /// Solves `qp` (of the structure given to [`RiccatiSolver::new`])
     /// from the inputs in [`RiccatiSolver::input_mut`] (rolled out
-    /// through the dynamics; slacks and multipliers start afresh),
-    /// stopping at `deadline`.
+    /// through the dynamics), stopping at `deadline`. The multipliers
+    /// start from the last solution's when [`Settings::warm_start`] is on
+    /// and the last solve succeeded, else afresh; a warm start that
+    /// fails is retried cold (its iterations counted).
     pub fn solve(&mut self, qp: &StageQp, deadline: Option<Instant>) -> Outcome {
+        let warm = self.settings.warm_start && self.warm_valid;
+        let mut outcome = self.iterate(qp, deadline, warm);
+        self.retried_cold = warm && matches!(outcome, Outcome::Failed(_));
+        if self.retried_cold {
+            // The warm start can mislead: the cold start is the reference.
+            let spent = self.iterations;
+            outcome = self.iterate(qp, deadline, false);
+            self.iterations += spent;
+        }
+        self.warm_valid = matches!(outcome, Outcome::Solved | Outcome::Reduced);
+        if self.warm_valid {
+            self.warm_lambda.copy_from_slice(&self.lambda);
+        }
+        outcome
+    }
+
+    /// The interior-point iterations from a cold or a warm start.
+    fn iterate(&mut self, qp: &StageQp, deadline: Option<Instant>, warm: bool) -> Outcome {
         self.iterations = 0;
-        self.start(qp);
+        self.start(qp, warm);
         // Consecutive steps too short to make progress.
         let mut stall = 0;
         loop {
@@ -463,7 +511,12 @@ impl RiccatiSolver {
     /// measured: 22.7 iterations per QP on Sapphire Space's urban drive at
     /// 100 Hz against 14.6 from the plan, as the step leaves the plan's
     /// near-feasible point.)
-    fn start(&mut self, qp: &StageQp) {
+    ///
+    /// Warm (`warm`, after a solved QP of the same structure): the slacks
+    /// at the smallest admissible value plus [`WARM_SLACK_MARGIN`], the
+    /// last solution's multipliers (at least [`WARM_MULTIPLIER_FLOOR`])
+    /// and `t = max(−g, WARM_COMPLEMENTARITY/λ)`.
+    fn start(&mut self, qp: &StageQp, warm: bool) {
         let (nu, nz) = (self.nu, self.nx + self.nu);
         self.z[nu..nz].copy_from_slice(&qp.x0);
         for k in 0..self.horizon {
@@ -491,8 +544,9 @@ impl RiccatiSolver {
                 }
             }
         }
+        let margin = if warm { WARM_SLACK_MARGIN } else { 1.0 };
         for z in &mut self.zeta {
-            *z += 1.0;
+            *z += margin;
         }
         self.evaluate_inequalities(qp);
         for i in 0..self.t.len() {
@@ -501,6 +555,17 @@ impl RiccatiSolver {
         }
         shift_interior(&mut self.t);
         shift_interior(&mut self.lambda);
+        if warm {
+            // The last solution's multipliers, each at least
+            // `WARM_MULTIPLIER_FLOOR`, and every slack `t` at least
+            // `WARM_COMPLEMENTARITY / λ` so that no pair starts far below
+            // the central path.
+            for i in 0..self.t.len() {
+                self.lambda[i] = self.warm_lambda[i].max(WARM_MULTIPLIER_FLOOR);
+                self.t[i] = (-self.rp[i]).max(WARM_COMPLEMENTARITY / self.lambda[i]);
+            }
+            return;
+        }
         // `ζ ≥ 0`'s multipliers from the slacks' stationarity
         // `p − Σ λ c − λ_0 = 0` (at least the rows' shifted level).
         let floor = self.lambda.iter().fold(f64::INFINITY, |m, &l| m.min(l));

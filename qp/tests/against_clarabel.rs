@@ -169,28 +169,94 @@ fn matches_clarabel_on_random_stage_qps() {
     );
 }
 
-/// The same data (the QP and the start's inputs) give bit-identical
-/// results: a second solver that solved another QP of the same structure
-/// first, then this one from the same (zero) start.
+/// Solves `qps` in turn with one solver (each from the zero start) and
+/// returns every solution's `z` as bits, and the iterations.
+fn solve_sequence(qps: &[StageQp], settings: Settings) -> (Vec<u64>, Vec<u32>) {
+    let mut solver = RiccatiSolver::new(&qps[0], settings);
+    let (mut bits, mut iterations) = (Vec::new(), Vec::new());
+    for qp in qps {
+        for k in 0..qp.horizon() {
+            solver.input_mut(k).fill(0.0);
+        }
+        solver.solve(qp, None);
+        for k in 0..=qp.horizon() {
+            bits.extend(solver.z(k).iter().map(|v| v.to_bits()));
+        }
+        iterations.push(solver.iterations());
+    }
+    (bits, iterations)
+}
+
+/// The same data give bit-identical results: the same sequence of QPs
+/// through two solvers (warm-started from each one's last solution), and,
+/// cold, one QP whatever the solver solved before.
 #[test]
 fn deterministic() {
     let mut rng = Rng(11);
     let qp = random_qp(&mut rng, 3, 6, true);
     let other = random_qp(&mut rng, 3, 6, true);
-    let mut a = RiccatiSolver::new(&qp, Settings::default());
-    let mut b = RiccatiSolver::new(&qp, Settings::default());
-    a.solve(&qp, None);
-    b.solve(&other, None);
-    for k in 0..qp.horizon() {
-        b.input_mut(k).fill(0.0);
-    }
-    b.solve(&qp, None);
-    for k in 0..=qp.horizon() {
-        let (za, zb) = (a.z(k), b.z(k));
+    let sequence = [other.clone(), qp.clone(), other.clone()];
+    assert_eq!(
+        solve_sequence(&sequence, Settings::default()),
+        solve_sequence(&sequence, Settings::default())
+    );
+    let cold = Settings {
+        warm_start: false,
+        ..Settings::default()
+    };
+    let (alone, _) = solve_sequence(std::slice::from_ref(&qp), cold);
+    let (after_other, _) = solve_sequence(&[other, qp], cold);
+    assert_eq!(alone, after_other[after_other.len() - alone.len()..]);
+}
+
+/// A warm start from another QP's solution (the worst case of a changed
+/// active set) solves to the KKT residuals of the cold start and agrees
+/// with it as the cold start agrees with Clarabel (objective 1e-6
+/// relative, inputs 1e-4 of their range), on random QPs.
+#[test]
+fn warm_start_reaches_the_cold_solution() {
+    let mut rng = Rng(23);
+    let settings = |warm_start| Settings {
+        tolerance: 1e-8,
+        warm_start,
+        ..Settings::default()
+    };
+    let mut retried = 0;
+    for case in 0..20 {
+        let (n, m, legs) = (rng.int(1, 4), rng.int(2, 8), case % 2 == 0);
+        let qp = random_qp(&mut rng, n, m, legs);
+        let previous = random_qp(&mut rng, n, m, legs);
+        let mut cold = RiccatiSolver::new(&qp, settings(false));
+        assert!(matches!(
+            cold.solve(&qp, None),
+            Outcome::Solved | Outcome::Reduced
+        ));
+        let mut warm = RiccatiSolver::new(&qp, settings(true));
+        warm.solve(&previous, None);
+        for k in 0..m {
+            warm.input_mut(k).fill(0.0);
+        }
+        let outcome = warm.solve(&qp, None);
         assert!(
-            za.iter().zip(zb).all(|(x, y)| x.to_bits() == y.to_bits()),
-            "stage {k}"
+            matches!(outcome, Outcome::Solved | Outcome::Reduced),
+            "case {case}: {outcome:?}"
         );
+        retried += u32::from(warm.retried_cold());
+        let kkt = kkt_residual(&qp, &warm);
+        assert!(kkt < 1e-7, "case {case}: KKT residual {kkt:e}");
+        let (a, b) = (warm.objective(), cold.objective());
+        assert!(
+            (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0),
+            "case {case}: objective {a} vs {b}"
+        );
+        for k in 0..m {
+            for i in 0..n {
+                let range = 2.0 * (2.0 + i as f64);
+                let d = (warm.input(k)[i] - cold.input(k)[i]).abs();
+                assert!(d <= 1e-4 * range, "case {case}: stage {k} input {i}: {d:e}");
+            }
+        }
     }
-    assert_eq!(a.iterations(), b.iterations());
+    println!("warm starts retried cold: {retried} of 20");
+    assert!(retried <= 2, "{retried} of 20 warm starts failed");
 }
