@@ -52,6 +52,30 @@ pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, ld: usize, x: &mut [f6
     }
 }
 
+/// `y ← y + s·x` (dense, equal lengths).
+#[inline]
+pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+    for (y, &x) in y.iter_mut().zip(x) {
+        *y += s * x;
+    }
+}
+
+/// `xᵀy` (dense, equal lengths), in four partial sums so that it
+/// vectorises.
+#[inline]
+pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for i in 0..4 {
+            acc[i] += a[i] * b[i];
+        }
+    }
+    let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// `a ← a + s·v vᵀ` on the entries `idx` of the `ld × ld` matrix `a`
 /// (both triangles), with `v` dense.
 pub(crate) fn rank1_on(a: &mut [f64], ld: usize, idx: &[usize], v: &[f64], s: f64) {

@@ -42,6 +42,24 @@
 //! assert!((solver.z(m)[1] - 1.0).abs() < 0.05);
 //! assert!(solver.input(0)[0] <= 2.0 + 1e-6);
 //! ```
+//!
+//! # Kernels: faer against the solver's own loops
+//!
+//! The stage kernels are small dense loops (`dense.rs` and the recursion
+//! in `riccati.rs`), measured against faer 0.21 (the design's dense
+//! linear algebra) at the presets' stage sizes with `cargo bench -p
+//! cuegen-qp --features faer-kernels --bench kernels` (shared 2-core AMD
+//! EPYC VM, load about 9, so read the ratios): for `nu = 9, nx = 27`
+//! (Sapphire Space) the gain `M = L⁻¹ H_ux` took 0.69 µs with faer's
+//! triangular solve and 0.96 µs by rows, `P = H_xx − MᵀM` 2.0 µs with
+//! faer's `matmul` and 3.4 µs by column updates, the Cholesky factor of
+//! `H_uu` 2.1 µs with faer and 0.27 µs by the loops. In the solver, on
+//! the same machine, the urban drive at 100 Hz (1500 steps of Sapphire
+//! Space) took 0.93× the time with the loops than with faer for the gain
+//! and `P` (median of five alternating pairs), and 0.90× that of the
+//! first, column-wise loops: the recursion is about 15 % of a step, and
+//! faer's per-call dispatch costs more there than its kernels save. So
+//! the loops stay and faer is used only by the comparison bench.
 #![warn(missing_docs)]
 
 mod clarabel_qp;

@@ -157,6 +157,7 @@ pub struct RiccatiSolver {
     /// Gradient of the eliminated slacks.
     zeta_grad: Vec<f64>,
     chol: Vec<f64>,
+    /// `M = L⁻¹ H̃_ux` per stage, by rows (`nu` rows of length `nx`).
     gain: Vec<f64>,
     cost_to_go: Vec<f64>,
     cost_grad: Vec<f64>,
@@ -889,23 +890,28 @@ impl RiccatiSolver {
             if k == 0 {
                 continue;
             }
-            // `M = L⁻¹ H̃_ux`, `P = H̃_xx − MᵀM`.
+            // `M = L⁻¹ H̃_ux` by rows (`nu` rows of length `nx`), then
+            // `P = H̃_xx − MᵀM` by columns: every inner loop runs along a
+            // contiguous row of `M` or column of `P` (faer's kernels were
+            // measured against these: `benches/kernels.rs`).
             let gain = &mut self.gain[k * nu * nx..(k + 1) * nu * nx];
-            for j in 0..nx {
-                let col = &mut gain[j * nu..(j + 1) * nu];
-                col.copy_from_slice(&h[(nu + j) * nz..(nu + j) * nz + nu]);
-                dense::solve_lower(l, nu, nu, col);
+            for a in 0..nu {
+                let (done, rest) = gain.split_at_mut(a * nx);
+                let row = &mut rest[..nx];
+                for (j, r) in row.iter_mut().enumerate() {
+                    *r = h[(nu + j) * nz + a];
+                }
+                for b in 0..a {
+                    dense::axpy(-l[b * nu + a], &done[b * nx..(b + 1) * nx], row);
+                }
+                let inv = 1.0 / l[a * nu + a];
+                row.iter_mut().for_each(|v| *v *= inv);
             }
             let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
-            for j in 0..nx {
-                let gj = &gain[j * nu..(j + 1) * nu];
-                let hj = &h[(nu + j) * nz + nu..(nu + j + 1) * nz];
-                for i in j..nx {
-                    let gi = &gain[i * nu..(i + 1) * nu];
-                    let mm: f64 = gi.iter().zip(gj).map(|(a, b)| a * b).sum();
-                    let v = hj[i] - mm;
-                    p[j * nx + i] = v;
-                    p[i * nx + j] = v;
+            for (j, col) in p.chunks_exact_mut(nx).enumerate() {
+                col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
+                for row in gain.chunks_exact(nx) {
+                    dense::axpy(-row[j], row, col);
                 }
             }
         }
@@ -970,9 +976,9 @@ impl RiccatiSolver {
             if k > 0 {
                 let gain = &self.gain[k * nu * nx..(k + 1) * nu * nx];
                 let p = &mut self.cost_grad[k * nx..(k + 1) * nx];
-                for j in 0..nx {
-                    let mg: f64 = (0..nu).map(|a| gain[j * nu + a] * lg[a]).sum();
-                    p[j] = g[nu + j] - mg;
+                p.copy_from_slice(&g[nu..]);
+                for (row, &a) in gain.chunks_exact(nx).zip(lg.iter()) {
+                    dense::axpy(-a, row, p);
                 }
             }
         }
@@ -987,10 +993,8 @@ impl RiccatiSolver {
                 du.copy_from_slice(&self.lg[k * nu..(k + 1) * nu]);
                 if k > 0 {
                     let gain = &self.gain[k * nu * nx..(k + 1) * nu * nx];
-                    for (j, &x) in dx.iter().enumerate() {
-                        for a in 0..nu {
-                            du[a] += gain[j * nu + a] * x;
-                        }
+                    for (d, row) in du.iter_mut().zip(gain.chunks_exact(nx)) {
+                        *d += dense::dot(row, dx);
                     }
                 }
                 dense::solve_lower_transposed(l, nu, nu, du);
