@@ -295,6 +295,14 @@ fn bench_mpc_rows_at_20_hz() {
         for key in ["step_us_p50", "step_us_p99", "f_rmse", "omega_rmse"] {
             assert!(r[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {r}");
         }
+        // Iterations per step: every step solves, the median at most the
+        // 99th percentile.
+        let (p50, p99) = (
+            r["iterations_p50"].as_u64().unwrap(),
+            r["iterations_p99"].as_u64().unwrap(),
+        );
+        assert!(1 <= p50 && p50 <= p99, "iterations: {r}");
+        assert!(r["iterations_mean"].as_f64().unwrap() >= 1.0, "{r}");
         assert_quality(r, &HEXAPOD_DOFS);
     }
 }

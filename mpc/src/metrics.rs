@@ -172,6 +172,10 @@ pub struct Metrics {
     pub perceived: Perceived,
     /// Mean solver iterations per step (interior-point or ADMM).
     pub solver_iterations_mean: f64,
+    /// Median solver iterations per step (nearest rank).
+    pub solver_iterations_p50: u32,
+    /// 99th-percentile solver iterations per step (nearest rank).
+    pub solver_iterations_p99: u32,
     /// Median step time (nearest rank, [`crate::percentile`]).
     pub step_time_p50: Duration,
     /// 99th-percentile step time (nearest rank).
@@ -215,6 +219,9 @@ impl Metrics {
         let mut times: Vec<Duration> = records.iter().map(|s| s.step_time).collect();
         times.sort_unstable();
         let rank = |p: f64| percentile(&times, p).unwrap_or_default();
+        let mut iterations: Vec<u32> = records.iter().map(|s| s.solver_iterations).collect();
+        iterations.sort_unstable();
+        let iterations_rank = |p: f64| percentile(&iterations, p).unwrap_or_default();
         let deadline = settings
             .deadline
             .unwrap_or_else(|| Duration::from_secs_f64(dt));
@@ -251,6 +258,8 @@ impl Metrics {
                 .map(|s| f64::from(s.solver_iterations))
                 .sum::<f64>()
                 / steps,
+            solver_iterations_p50: iterations_rank(0.5),
+            solver_iterations_p99: iterations_rank(0.99),
             step_time_p50: rank(0.5),
             step_time_p99: rank(0.99),
             step_time_max: times.last().copied().unwrap_or_default(),

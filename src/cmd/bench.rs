@@ -63,6 +63,9 @@ struct MpcRow {
     solve_us_p99: Option<f64>,
     solve_us_max: Option<f64>,
     iterations_mean: f64,
+    /// Median and 99th-percentile solver iterations per step.
+    iterations_p50: u32,
+    iterations_p99: u32,
     /// RMS over x, y, z of the specific-force RMSE at the CRP, m/s².
     f_rmse: f64,
     /// RMS over x, y, z of the body-rate RMSE, rad/s.
@@ -157,6 +160,8 @@ fn mpc_row(case: &MpcCase) -> Result<MpcRow, CliError> {
         solve_us_p99: sol.map(|s| s.1),
         solve_us_max: sol.map(|s| s.2),
         iterations_mean: m.solver_iterations_mean,
+        iterations_p50: m.solver_iterations_p50,
+        iterations_p99: m.solver_iterations_p99,
         f_rmse: rms3(&m.rmse[..3]),
         omega_rmse: rms3(&m.rmse[3..]),
         quality: QualityJson::new(m, mpc::Chain::dof_names(&dofs)),
@@ -298,7 +303,7 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
         );
         let _ = writeln!(
             out,
-            "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6} {:>4} {:>7} {:>7} {:>7} {:>8} {:>5} {:>9}",
+            "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>18} {:>9} {:>16} {:>16} {:>18} {:>6} {:>7} {:>4} {:>7} {:>7} {:>7} {:>8} {:>5} {:>9}",
             "chain",
             "solver",
             "dt",
@@ -312,6 +317,7 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             "QP update",
             "solve",
             "iters",
+            "p50/p99",
             "fb",
             "f rmse",
             "ω rmse",
@@ -324,11 +330,12 @@ pub fn run(args: &BenchArgs) -> Result<String, CliError> {
             let q = &r.quality;
             let _ = writeln!(
                 out,
-                "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>8.0} / {:>7.0} {:>9.0} {} / {} {} / {} {} / {} {:>6.1} {:>4} {:>7.3} {:>7.4} {:>7.4} {:>8.5} {:>5} {:>8.1}s",
+                "{:<16} {:<8} {:>5} {:>4} {:<9} {:>3} {:>4} {:>8.0} / {:>7.0} {:>9.0} {} / {} {} / {} {} / {} {:>6.1} {:>7} {:>4} {:>7.3} {:>7.4} {:>7.4} {:>8.5} {:>5} {:>8.1}s",
                 r.chain, r.solver, r.dt, r.horizon, r.blocking, r.intervals, on_off(r.leg_rows), r.step_us_p50, r.step_us_p99,
                 r.step_us_max, cell(r.linearise_us_p50, 7, 0), cell(r.linearise_us_p99, 6, 0),
                 cell(r.update_us_p50, 7, 0), cell(r.update_us_p99, 6, 0),
-                cell(r.solve_us_p50, 8, 0), cell(r.solve_us_p99, 7, 0), r.iterations_mean, r.fallbacks,
+                cell(r.solve_us_p50, 8, 0), cell(r.solve_us_p99, 7, 0), r.iterations_mean,
+                format!("{}/{}", r.iterations_p50, r.iterations_p99), r.fallbacks,
                 r.f_rmse, r.omega_rmse, q.smoothness.f_hf, q.smoothness.omega_hf,
                 q.deadline_misses, q.false_rotation_s.values().sum::<f64>()
             );
