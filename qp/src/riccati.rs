@@ -67,8 +67,8 @@ enum Kind {
     Lower(usize),
     /// Quadratic row `q`.
     Quad(usize),
-    /// `ζ_j ≥ 0`.
-    Slack(usize),
+    /// A slack's `ζ_j ≥ 0`.
+    Slack,
 }
 
 /// Fixed per-stage index data.
@@ -76,7 +76,9 @@ enum Kind {
 struct StageIndex {
     /// First inequality of the stage.
     first: usize,
-    /// The stage's inequalities.
+    /// The stage's inequalities, in this order: the upper and the lower
+    /// side of every row (`2r`, `2r + 1`), every quadratic row, every
+    /// slack's `ζ ≥ 0`.
     kinds: Vec<Kind>,
     /// Position in `kinds` of the upper and lower side of every row, of
     /// every quad and slack.
@@ -210,8 +212,8 @@ impl RiccatiSolver {
                 })
                 .collect();
             let slack_pos = (0..s.penalties.len())
-                .map(|j| {
-                    kinds.push(Kind::Slack(j));
+                .map(|_| {
+                    kinds.push(Kind::Slack);
                     kinds.len() - 1
                 })
                 .collect();
@@ -646,7 +648,7 @@ impl RiccatiSolver {
             }
             let w = &self.quad_w[self.quad_first[k]..];
             let lambda = &self.lambda[si.first..si.first + si.kinds.len()];
-            add_gradients(s, si, w, lambda, rd, zeta);
+            add_gradients(s, w, lambda, rd, zeta);
         }
         self.objective = objective;
         // Dynamics residuals and the full dual residual with `π`
@@ -935,7 +937,7 @@ impl RiccatiSolver {
             let zg = &mut self.zeta_grad[si.zeta..si.zeta + s.penalties.len()];
             zg.copy_from_slice(&self.rd_zeta[si.zeta..si.zeta + s.penalties.len()]);
             let rhs = &self.rhs[si.first..si.first + si.kinds.len()];
-            add_gradients(s, si, quad_w, rhs, g, zg);
+            add_gradients(s, quad_w, rhs, g, zg);
             for j in 0..s.penalties.len() {
                 let f = -zg[j] / self.zeta_pivot[si.zeta + j];
                 coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
@@ -1034,31 +1036,32 @@ impl RiccatiSolver {
                     -(self.zeta_grad[si.zeta + j] + wdz) / self.zeta_pivot[si.zeta + j];
             }
             let dzeta = &self.dzeta[si.zeta..si.zeta + s.penalties.len()];
-            for (i, kind) in si.kinds.iter().enumerate() {
-                let grad_step = match *kind {
-                    Kind::Upper(r) | Kind::Lower(r) => {
-                        let row = &s.rows[r];
-                        let sign = if matches!(kind, Kind::Upper(_)) {
-                            1.0
-                        } else {
-                            -1.0
-                        };
-                        let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
-                        sign * dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk) - relax
-                    }
-                    Kind::Quad(qi) => {
-                        let q = &s.quads[qi];
-                        let w = self.quad_w[self.quad_first[k] + qi];
-                        let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
-                        2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
-                            - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
-                            - relax
-                    }
-                    Kind::Slack(j) => -dzeta[j],
-                };
+            // `Δt = −rp − ∇gᵀ(Δz, Δζ)` and `Δλ = (−rc − λ Δt)/t` per
+            // inequality, a row's two sides from one product.
+            let mut set = |i: usize, grad_step: f64| {
                 let p = si.first + i;
                 self.dt[p] = -self.rp[p] - grad_step;
                 self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) / self.t[p];
+            };
+            let rows = s.rows.len();
+            for (r, row) in s.rows.iter().enumerate() {
+                let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
+                let ad = dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk);
+                set(2 * r, ad - relax);
+                set(2 * r + 1, -ad - relax);
+            }
+            for (qi, q) in s.quads.iter().enumerate() {
+                let w = self.quad_w[self.quad_first[k] + qi];
+                let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
+                set(
+                    2 * rows + qi,
+                    2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
+                        - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
+                        - relax,
+                );
+            }
+            for (j, &d) in dzeta.iter().enumerate() {
+                set(2 * rows + s.quads.len() + j, -d);
             }
         }
     }
@@ -1168,48 +1171,33 @@ fn shift_interior(v: &mut [f64]) {
 /// `gz ← gz + Σ w_i ∇_z g_i` and `gzeta ← gzeta + Σ w_i ∇_ζ g_i` over a
 /// stage's inequalities (`w` in their order; `quad_w` the stage's
 /// quadratic rows' `vᵀz + v0`).
-fn add_gradients(
-    s: &Stage,
-    si: &StageIndex,
-    quad_w: &[f64],
-    w: &[f64],
-    gz: &mut [f64],
-    gzeta: &mut [f64],
-) {
-    for (kind, &wi) in si.kinds.iter().zip(w) {
-        match *kind {
-            Kind::Upper(r) | Kind::Lower(r) => {
-                let row = &s.rows[r];
-                let sign = if matches!(kind, Kind::Upper(_)) {
-                    1.0
-                } else {
-                    -1.0
-                };
-                axpy_sparse(
-                    &s.index[row.a.range()],
-                    &s.value[row.a.range()],
-                    sign * wi,
-                    gz,
-                );
-                if let Some((j, c)) = row.slack {
-                    gzeta[j] -= wi * c;
-                }
-            }
-            Kind::Quad(qi) => {
-                let q = &s.quads[qi];
-                axpy_sparse(
-                    &s.index[q.v.range()],
-                    &s.value[q.v.range()],
-                    2.0 * quad_w[qi] * wi,
-                    gz,
-                );
-                axpy_sparse(&s.index[q.d.range()], &s.value[q.d.range()], -wi, gz);
-                if let Some((j, c)) = q.slack {
-                    gzeta[j] -= wi * c;
-                }
-            }
-            Kind::Slack(j) => gzeta[j] -= wi,
+fn add_gradients(s: &Stage, quad_w: &[f64], w: &[f64], gz: &mut [f64], gzeta: &mut [f64]) {
+    // The stage's inequalities are its rows' two sides, then its quadratic
+    // rows, then its slacks' `ζ ≥ 0` (see `StageIndex`).
+    let rows = s.rows.len();
+    for (r, row) in s.rows.iter().enumerate() {
+        let (wu, wl) = (w[2 * r], w[2 * r + 1]);
+        let range = row.a.range();
+        axpy_sparse(&s.index[range.clone()], &s.value[range], wu - wl, gz);
+        if let Some((j, c)) = row.slack {
+            gzeta[j] -= (wu + wl) * c;
         }
+    }
+    for (qi, q) in s.quads.iter().enumerate() {
+        let wi = w[2 * rows + qi];
+        axpy_sparse(
+            &s.index[q.v.range()],
+            &s.value[q.v.range()],
+            2.0 * quad_w[qi] * wi,
+            gz,
+        );
+        axpy_sparse(&s.index[q.d.range()], &s.value[q.d.range()], -wi, gz);
+        if let Some((j, c)) = q.slack {
+            gzeta[j] -= wi * c;
+        }
+    }
+    for (g, &wi) in gzeta.iter_mut().zip(&w[2 * rows + s.quads.len()..]) {
+        *g -= wi;
     }
 }
 
@@ -1218,7 +1206,7 @@ fn slack_of(s: &Stage, kind: Kind) -> Option<(usize, f64)> {
     match kind {
         Kind::Upper(r) | Kind::Lower(r) => s.rows[r].slack,
         Kind::Quad(q) => s.quads[q].slack,
-        Kind::Slack(_) => None,
+        Kind::Slack => None,
     }
 }
 
@@ -1496,7 +1484,10 @@ mod tests {
                         }
                         curvature = Some((v, 2.0 * s.lambda[si.first + p]));
                     }
-                    Kind::Slack(j) => grad[zeta0 + si.zeta + j] -= 1.0,
+                    Kind::Slack => {
+                        let j = si.slack_pos.iter().position(|&q| q == p).expect("a slack");
+                        grad[zeta0 + si.zeta + j] -= 1.0
+                    }
                 }
                 let at = si.first + p;
                 let gm = (s.lambda[at] * s.rp[at] - s.rc[at]) / s.t[at];
