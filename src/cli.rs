@@ -515,6 +515,10 @@ pub struct TuneWashoutArgs {
     /// Start from the defaults rather than the chain's [washout] table.
     #[arg(long)]
     pub from_defaults: bool,
+    /// Require the rails (an xy-drive) to use at least this fraction of
+    /// their position range on every drive (a constraint of the search).
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
+    pub min_rail_use: f64,
     /// Write the table to this file instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,

@@ -45,11 +45,13 @@ pub fn tune(
 }
 
 /// The `[washout]` table of `tuning`, headed by comments that say how it
-/// was made (chain, drives, step) and what it achieved.
+/// was made (chain, drives, step, the rails' use required by `budget`) and
+/// what it achieved.
 pub fn table(
     chain: &ResolvedChain,
     drives: &[ReferenceSource],
     dt: f64,
+    budget: &TuningSettings,
     tuning: &Tuning,
 ) -> String {
     let names: Vec<String> = drives.iter().map(ReferenceSource::name).collect();
@@ -57,7 +59,7 @@ pub fn table(
     format!(
         "# Washout of `{}` tuned by `cuegen tune-washout` on {} at dt = {dt} s:\n\
          # tracking objective J = {:.6} (start {:.6}), {} evaluations; peak use {:.4} of every range, \
-         {} fallbacks, {} limit violations{}.\n{}",
+         {} fallbacks, {} limit violations{}{}.\n{}",
         chain.name(),
         names.join(", "),
         t.cost,
@@ -66,6 +68,13 @@ pub fn table(
         t.peak_use,
         t.fallbacks,
         t.limit_violations,
+        match (t.rail_use, budget.rail_use()) {
+            (Some(u), r) if r > 0.0 => {
+                format!("; rails' peak use at least {u:.4} on every drive (required {r})")
+            }
+            (Some(u), _) => format!("; rails' peak use at least {u:.4} on every drive"),
+            _ => String::new(),
+        },
         if t.feasible { "" } else { " (CONSTRAINTS NOT MET)" },
         t.settings.to_toml()
     )

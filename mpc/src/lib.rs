@@ -168,6 +168,7 @@ mod tuning;
 mod vehicle;
 mod vestibular;
 mod washout;
+mod washout_legs;
 mod windows;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};

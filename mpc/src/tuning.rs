@@ -18,21 +18,27 @@
 //! *Constraints*: no fallback, no limit violation, and on every drive,
 //! DoF and quantity (position including between samples, velocity,
 //! acceleration) a peak use `|x| / limit` of at most
-//! [`TuningSettings::use_limit`] (95 %). The search minimises
+//! [`TuningSettings::use_limit`] (95 %); with an xy-drive and a
+//! [`TuningSettings::rail_use`] above 0, on every drive a peak position
+//! use of the rails (the larger of their two axes) of at least that (a
+//! shortfall counts as an excess). The search minimises
 //! `J + 10⁶ (Σ excess + fallbacks + violations)` and returns the best
 //! evaluation that meets the constraints (else the least infeasible one,
 //! reported as such).
 //!
 //! *Search*: Nelder–Mead (argmin) over the gains, break frequencies and
-//! crossovers that the chain uses (translational gains and high-pass
-//! frequencies per axis, the first-order break, the tilt gain, low-pass
-//! frequency and acceleration limit, the rotational gain and the rate and
-//! yaw high-pass frequencies; the rails and yaw crossovers where the chain
-//! has both stages of a split), each mapped from its range `[lo, hi]` to an
-//! unbounded coordinate by `p = lo (hi/lo)^σ(x)` (`σ` logistic):
-//! translational and rotational gains in `[0.01, 1]`, the tilt gain in
-//! `[0.5, 1]`, high-pass frequencies in `[0.1, 20]` rad/s, the tilt
-//! low-pass in `[0.5, 20]` rad/s, breaks in `[0.005, 10]` rad/s, crossovers
+//! crossovers that the chain uses (with a hexapod, its translational gains
+//! and high-pass frequencies per axis and the first-order break, the tilt
+//! gain, low-pass frequency and acceleration limit and the rate high-pass
+//! frequency; with an xy-drive, the rails' gains and high-pass frequencies
+//! per axis and their break; the rotational gain and the yaw high-pass
+//! frequency; the rails and yaw crossovers where the chain has both stages
+//! of a split), each mapped from its range `[lo, hi]` to an unbounded
+//! coordinate by `p = lo (hi/lo)^σ(x)` (`σ` logistic): translational,
+//! rails' and rotational gains in `[0.01, 1]`, the tilt gain in `[0.5, 1]`,
+//! high-pass frequencies in `[0.1, 20]` rad/s (the rails' in `[0.05, 20]`:
+//! their stroke admits slower washouts), the tilt low-pass in
+//! `[0.5, 20]` rad/s, breaks in `[0.005, 10]` rad/s, crossovers
 //! in `[0.05, 20]` rad/s, the tilt-acceleration limit in `[1, 100]` °/s².
 //! The tilt-rate limit stays at its value (the perception threshold, as in
 //! studies), as do the damping and the tracking bandwidth. The first
@@ -79,6 +85,7 @@ const PENALTY: f64 = 1e6;
 pub struct TuningSettings {
     evaluations: usize,
     use_limit: f64,
+    rail_use: f64,
     objective: Settings,
 }
 
@@ -103,6 +110,11 @@ impl TuningSettings {
     pub fn use_limit(&self) -> f64 {
         self.use_limit
     }
+    /// Smallest required peak position use of the rails on every drive
+    /// (0: none).
+    pub fn rail_use(&self) -> f64 {
+        self.rail_use
+    }
     /// The MPC settings whose weights and false-rotation penalty define the
     /// objective.
     pub fn objective(&self) -> &Settings {
@@ -122,6 +134,7 @@ impl Default for TuningSettingsBuilder {
             inner: TuningSettings {
                 evaluations: 3000,
                 use_limit: 0.95,
+                rail_use: 0.0,
                 objective: Settings::default(),
             },
         }
@@ -137,6 +150,12 @@ impl TuningSettingsBuilder {
     /// Peak use of every range, `(0, 1]`. Default `0.95`.
     pub fn use_limit(mut self, fraction: f64) -> Self {
         self.inner.use_limit = fraction;
+        self
+    }
+    /// Smallest peak position use of the rails on every drive, `[0, 1)`
+    /// (used only with an xy-drive). Default `0`.
+    pub fn rail_use(mut self, fraction: f64) -> Self {
+        self.inner.rail_use = fraction;
         self
     }
     /// The MPC settings of the objective. Default [`Settings::default`].
@@ -161,6 +180,13 @@ impl TuningSettingsBuilder {
                 reason: "must be in (0, 1]",
             });
         }
+        if !(s.rail_use >= 0.0 && s.rail_use < s.use_limit) {
+            return Err(Error::InvalidSetting {
+                field: "rail_use",
+                value: s.rail_use,
+                reason: "must be in [0, use_limit)",
+            });
+        }
         Ok(s)
     }
 }
@@ -176,6 +202,9 @@ pub struct Tuning {
     pub initial_cost: f64,
     /// Peak use of the result over drives, DoFs and quantities.
     pub peak_use: f64,
+    /// With an xy-drive, the smallest over drives of the rails' peak
+    /// position use.
+    pub rail_use: Option<f64>,
     /// Fallbacks of the result over all drives.
     pub fallbacks: usize,
     /// Limit violations of the result over all drives.
@@ -249,6 +278,9 @@ enum Param {
     TranslationalGain(usize),
     HpFrequency(usize),
     HpBreak,
+    RailGain(usize),
+    RailFrequency(usize),
+    RailBreak,
     RailCrossover,
     TiltGain,
     TiltFrequency,
@@ -265,6 +297,9 @@ impl Param {
             Param::TranslationalGain(i) => s.translational_gain()[i],
             Param::HpFrequency(i) => s.hp_frequency()[i],
             Param::HpBreak => s.hp_break(),
+            Param::RailGain(i) => s.rail_gain()[i],
+            Param::RailFrequency(i) => s.rail_frequency()[i],
+            Param::RailBreak => s.rail_break(),
             Param::RailCrossover => s.rail_crossover(),
             Param::TiltGain => s.tilt_gain(),
             Param::TiltFrequency => s.tilt_frequency(),
@@ -281,10 +316,17 @@ impl Param {
             a[i] = v;
             a
         };
+        let with2 = |mut a: [f64; 2], i: usize| {
+            a[i] = v;
+            a
+        };
         match self {
             Param::TranslationalGain(i) => b.translational_gain(with(s.translational_gain(), i)),
             Param::HpFrequency(i) => b.hp_frequency(with(s.hp_frequency(), i)),
             Param::HpBreak => b.hp_break(v),
+            Param::RailGain(i) => b.rail_gain(with2(s.rail_gain(), i)),
+            Param::RailFrequency(i) => b.rail_frequency(with2(s.rail_frequency(), i)),
+            Param::RailBreak => b.rail_break(v),
             Param::RailCrossover => b.rail_crossover(v),
             Param::TiltGain => b.tilt_gain(v),
             Param::TiltFrequency => b.tilt_frequency(v),
@@ -303,11 +345,14 @@ impl Param {
     /// the module docs).
     fn bounds(self) -> (f64, f64) {
         match self {
-            Param::TranslationalGain(_) | Param::RotationGain => (0.01, 1.0),
+            Param::TranslationalGain(_) | Param::RailGain(_) | Param::RotationGain => (0.01, 1.0),
             Param::TiltGain => (0.5, 1.0),
             Param::HpFrequency(_) => (0.1, 20.0),
+            Param::RailFrequency(_) => (0.05, 20.0),
             Param::TiltFrequency => (0.5, 20.0),
-            Param::HpBreak | Param::RateFrequency | Param::YawFrequency => (0.005, 10.0),
+            Param::HpBreak | Param::RailBreak | Param::RateFrequency | Param::YawFrequency => {
+                (0.005, 10.0)
+            }
             Param::RailCrossover | Param::YawCrossover => (0.05, 20.0),
             Param::TiltAccelerationLimit => (1f64.to_radians(), 100f64.to_radians()),
         }
@@ -340,10 +385,20 @@ impl Param {
             has(Stage::YawDrive),
             has(Stage::Hexapod),
         );
-        let mut p: Vec<Param> = (0..3)
-            .flat_map(|i| [Param::TranslationalGain(i), Param::HpFrequency(i)])
-            .collect();
-        p.push(Param::HpBreak);
+        let mut p: Vec<Param> = Vec::new();
+        if hex {
+            p.extend((0..3).flat_map(|i| [Param::TranslationalGain(i), Param::HpFrequency(i)]));
+            p.push(Param::HpBreak);
+        }
+        if rails {
+            p.extend([
+                Param::RailGain(0),
+                Param::RailGain(1),
+                Param::RailFrequency(0),
+                Param::RailFrequency(1),
+                Param::RailBreak,
+            ]);
+        }
         if rails && hex {
             p.push(Param::RailCrossover);
         }
@@ -370,6 +425,7 @@ impl Param {
 struct Evaluation {
     cost: f64,
     peak_use: f64,
+    rail_use: Option<f64>,
     excess: f64,
     fallbacks: usize,
     violations: usize,
@@ -403,6 +459,8 @@ struct Problem<'a> {
     references: &'a [&'a [[f64; 6]]],
     start: WashoutSettings,
     params: Vec<Param>,
+    /// The rails' DoF indices.
+    rails: Vec<usize>,
     tuning: &'a TuningSettings,
     /// Evaluations made, the best penalised value and its point, and the
     /// best feasible point with its evaluation.
@@ -426,6 +484,7 @@ impl Problem<'_> {
         let mut e = Evaluation {
             cost: 0.0,
             peak_use: 0.0,
+            rail_use: None,
             excess: 0.0,
             fallbacks: 0,
             violations: 0,
@@ -475,6 +534,11 @@ impl Problem<'_> {
                     }
                 }
                 peak.push(legs);
+            }
+            if !self.rails.is_empty() {
+                let used = self.rails.iter().map(|&i| peak[i][0]).fold(0.0, f64::max);
+                e.rail_use = Some(e.rail_use.map_or(used, |u| u.min(used)));
+                e.excess += (self.tuning.rail_use() - used).max(0.0);
             }
             for p in &peak {
                 for &u in p {
@@ -551,6 +615,9 @@ pub fn tune_washout(
         references,
         start: start.clone(),
         params,
+        rails: (0..def.dofs().len())
+            .filter(|&i| def.stages()[def.stage_position(i).0] == Stage::XyDrive)
+            .collect(),
         tuning,
         best: RefCell::new(Best {
             evaluations: 0,
@@ -613,6 +680,7 @@ pub fn tune_washout(
         cost: e.cost,
         initial_cost: initial.cost,
         peak_use: e.peak_use,
+        rail_use: e.rail_use,
         fallbacks: e.fallbacks,
         limit_violations: e.violations,
         feasible: e.feasible(),

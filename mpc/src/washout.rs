@@ -57,10 +57,22 @@
 //!    `a = R_IB f_in − g e_z`, and high-passed per inertial axis: second
 //!    order (`hp_frequency`, `hp_damping`) and first order (`hp_break`),
 //!    third-order washout, so a sustained acceleration returns every
-//!    position to neutral. With an xy-drive and a hexapod, the horizontal
-//!    axes are split complementarily: the rails take the part below
-//!    `rail_crossover` (second-order low-pass, damping 1), the hexapod the
-//!    rest; heave is the hexapod's. Each part is mapped to its stage's axes
+//!    position to neutral. Heave is the hexapod's. An xy-drive has a
+//!    channel of the same form for its axes, the rails' washout,
+//!    `R_IB (f_in − g e_z)` with `rail_gain` on `f_x, f_y` (the commanded
+//!    acceleration without the tilt's share of gravity: the rails' slower
+//!    high-pass would pass that share and cancel the tilt's cue),
+//!    high-passed by `rail_frequency` (damping `hp_damping`) and
+//!    `rail_break`, slower than the hexapod's where the rails' stroke is
+//!    longer. With an xy-drive and a hexapod the
+//!    horizontal axes are split by frequency at `rail_crossover`
+//!    (complementary second-order pair, damping 1): the rails take their
+//!    channel below it, the hexapod its own channel above it. With the
+//!    rails' parameters equal to the hexapod's the two sum to the
+//!    hexapod's channel exactly at a level attitude; with a slower rails'
+//!    channel the rails
+//!    carry the low and mid frequencies that the hexapod's stroke cannot,
+//!    the tilt the sustained part. Each part is mapped to its stage's axes
 //!    (turned by the yaw-drive's angle when the stage rides on it; for the
 //!    hexapod on a turning yaw-drive, minus the rotating frame's
 //!    tangential, Coriolis and centripetal terms).
@@ -70,7 +82,9 @@
 //!    clamp; a DoF without a role is held at neutral. The command is
 //!    clamped to the acceleration limits and must pass the MPC's exact
 //!    safety check (boxes and, with a hexapod geometry, the legs along the
-//!    whole braking path; [`crate::Mpc`]'s rule), else the braking command
+//!    whole braking path; [`crate::Mpc`]'s rule, with the leg lengths,
+//!    rates and accelerations in closed form, equal to the chain's to
+//!    round-off), else the braking command
 //!    is applied instead, reported as a fallback and counted
 //!    ([`Washout::fallbacks`]). So no command of any tuning leaves the
 //!    workspace; a tuned parameter set stays inside it by its filtering
@@ -81,6 +95,7 @@
 
 use std::path::Path;
 
+use cuegen_runtime::Legs;
 use kinematics_gen::{Chain as ChainDef, ConfigError, Stage, Variant};
 use serde::Deserialize;
 use toml::Spanned;
@@ -94,6 +109,7 @@ use crate::runtime_chain::RuntimeChain;
 use crate::safety::Envelope;
 use crate::settings::positive;
 use crate::state::{State, MAX_DOF};
+use crate::washout_legs::HexapodLegs;
 
 /// Fraction of a tilt DoF's range that tilt coordination may use.
 const TILT_RANGE: f64 = 0.9;
@@ -116,6 +132,9 @@ pub struct WashoutSettings {
     hp_frequency: [f64; 3],
     hp_damping: f64,
     hp_break: f64,
+    rail_gain: [f64; 2],
+    rail_frequency: [f64; 2],
+    rail_break: f64,
     rail_crossover: f64,
     tilt_gain: f64,
     tilt_frequency: f64,
@@ -168,6 +187,20 @@ impl WashoutSettings {
     /// Break frequency of the first-order translational high-pass.
     pub fn hp_break(&self) -> f64 {
         self.hp_break
+    }
+    /// Gain on the specific force of the rails' translational channel,
+    /// per body axis (x, y).
+    pub fn rail_gain(&self) -> [f64; 2] {
+        self.rail_gain
+    }
+    /// Natural frequency of the rails' second-order high-pass per inertial
+    /// axis (x, y).
+    pub fn rail_frequency(&self) -> [f64; 2] {
+        self.rail_frequency
+    }
+    /// Break frequency of the rails' first-order high-pass.
+    pub fn rail_break(&self) -> f64 {
+        self.rail_break
     }
     /// Crossover of the rails / hexapod split.
     pub fn rail_crossover(&self) -> f64 {
@@ -230,12 +263,16 @@ impl WashoutSettings {
         // read (and `3` °/s stays 3 after the degree conversion).
         let r = |x: f64| format!("{:.12}", x).parse::<f64>().unwrap_or(x);
         let v3 = |v: [f64; 3]| format!("[{}, {}, {}]", r(v[0]), r(v[1]), r(v[2]));
+        let v2 = |v: [f64; 2]| format!("[{}, {}]", r(v[0]), r(v[1]));
         format!(
             "[washout]\n\
              translational_gain = {}\n\
              hp_frequency = {}          # rad/s\n\
              hp_damping = {}\n\
              hp_break = {}              # rad/s\n\
+             rail_gain = {}\n\
+             rail_frequency = {}        # rad/s\n\
+             rail_break = {}            # rad/s\n\
              rail_crossover = {}        # rad/s\n\
              tilt_gain = {}\n\
              tilt_frequency = {}        # rad/s\n\
@@ -250,6 +287,9 @@ impl WashoutSettings {
             v3(self.hp_frequency),
             r(self.hp_damping),
             r(self.hp_break),
+            v2(self.rail_gain),
+            v2(self.rail_frequency),
+            r(self.rail_break),
             r(self.rail_crossover),
             r(self.tilt_gain),
             r(self.tilt_frequency),
@@ -280,6 +320,9 @@ impl Default for WashoutSettingsBuilder {
                 hp_frequency: [2.5, 2.5, 4.0],
                 hp_damping: 1.0,
                 hp_break: 0.5,
+                rail_gain: [0.6; 2],
+                rail_frequency: [1.0; 2],
+                rail_break: 0.2,
                 rail_crossover: 1.0,
                 tilt_gain: 0.6,
                 tilt_frequency: 2.0,
@@ -310,6 +353,9 @@ struct RawWashout {
     hp_frequency: Option<Spanned<[f64; 3]>>,
     hp_damping: Option<Spanned<f64>>,
     hp_break: Option<Spanned<f64>>,
+    rail_gain: Option<Spanned<[f64; 2]>>,
+    rail_frequency: Option<Spanned<[f64; 2]>>,
+    rail_break: Option<Spanned<f64>>,
     rail_crossover: Option<Spanned<f64>>,
     tilt_gain: Option<Spanned<f64>>,
     tilt_frequency: Option<Spanned<f64>>,
@@ -347,6 +393,24 @@ impl WashoutSettingsBuilder {
     /// First-order translational high-pass break, rad/s. Default `0.5`.
     pub fn hp_break(mut self, w: f64) -> Self {
         self.inner.hp_break = w;
+        self
+    }
+    /// Gain of the rails' channel per body axis (x, y), used only with an
+    /// xy-drive. Default `[0.6, 0.6]`.
+    pub fn rail_gain(mut self, k: [f64; 2]) -> Self {
+        self.inner.rail_gain = k;
+        self
+    }
+    /// Second-order high-pass frequency of the rails' channel per inertial
+    /// axis (x, y), rad/s. Default `[1, 1]`.
+    pub fn rail_frequency(mut self, w: [f64; 2]) -> Self {
+        self.inner.rail_frequency = w;
+        self
+    }
+    /// First-order high-pass break of the rails' channel, rad/s. Default
+    /// `0.2`.
+    pub fn rail_break(mut self, w: f64) -> Self {
+        self.inner.rail_break = w;
         self
     }
     /// Rails / hexapod crossover, rad/s (used only with an xy-drive and a
@@ -456,10 +520,14 @@ impl WashoutSettingsBuilder {
         }
         let same = |v| v;
         let same3 = |v: [f64; 3]| v;
+        let same2 = |v: [f64; 2]| v;
         take!(translational_gain, same3);
         take!(hp_frequency, same3);
         take!(hp_damping, same);
         take!(hp_break, same);
+        take!(rail_gain, same2);
+        take!(rail_frequency, same2);
+        take!(rail_break, same);
         take!(rail_crossover, same);
         take!(tilt_gain, same);
         take!(tilt_frequency, same);
@@ -491,9 +559,10 @@ impl WashoutSettingsBuilder {
 
 impl WashoutSettings {
     /// Every parameter but `dt`, by name (vectors by component).
-    fn named(&self) -> [(&'static str, f64); 18] {
+    fn named(&self) -> [(&'static str, f64); 23] {
         let [k0, k1, k2] = self.translational_gain;
         let [w0, w1, w2] = self.hp_frequency;
+        let ([r0, r1], [v0, v1]) = (self.rail_gain, self.rail_frequency);
         [
             ("translational_gain[0]", k0),
             ("translational_gain[1]", k1),
@@ -503,6 +572,11 @@ impl WashoutSettings {
             ("hp_frequency[2]", w2),
             ("hp_damping", self.hp_damping),
             ("hp_break", self.hp_break),
+            ("rail_gain[0]", r0),
+            ("rail_gain[1]", r1),
+            ("rail_frequency[0]", v0),
+            ("rail_frequency[1]", v1),
+            ("rail_break", self.rail_break),
             ("rail_crossover", self.rail_crossover),
             ("tilt_gain", self.tilt_gain),
             ("tilt_frequency", self.tilt_frequency),
@@ -712,7 +786,10 @@ struct Filters {
     yaw_split: Biquad,
     hp2: [Biquad; 3],
     hp1: [Biquad; 3],
+    rail_hp2: [Biquad; 2],
+    rail_hp1: [Biquad; 2],
     rail_split: [Biquad; 2],
+    hex_split: [Biquad; 2],
     /// Body rates commanded in the previous step, for `ω̇`.
     omega: [f64; 3],
 }
@@ -728,7 +805,12 @@ impl Filters {
             yaw_split: Biquad::complementary_low_pass(s.yaw_crossover, dt),
             hp2: std::array::from_fn(|i| Biquad::high_pass2(s.hp_frequency[i], s.hp_damping, dt)),
             hp1: [Biquad::high_pass1(s.hp_break, dt); 3],
+            rail_hp2: std::array::from_fn(|i| {
+                Biquad::high_pass2(s.rail_frequency[i], s.hp_damping, dt)
+            }),
+            rail_hp1: [Biquad::high_pass1(s.rail_break, dt); 2],
             rail_split: [Biquad::complementary_low_pass(s.rail_crossover, dt); 2],
+            hex_split: [Biquad::complementary_low_pass(s.rail_crossover, dt); 2],
             omega: [0.0; 3],
         }
     }
@@ -762,9 +844,9 @@ pub struct Washout {
     filters: Filters,
     /// Desired position and velocity per DoF.
     desired: Vec<(f64, f64)>,
-    /// The chain through the tapes, with a hexapod geometry: its legs are
-    /// part of the safety check.
-    legs: Option<RuntimeChain>,
+    /// With a hexapod geometry, its legs in closed form: part of the
+    /// safety check.
+    legs: Option<HexapodLegs>,
     /// Commands the safety check refused.
     fallbacks: usize,
 }
@@ -788,19 +870,20 @@ impl Washout {
             qdd_min: get(|l| l.acceleration.min),
             qdd_max: get(|l| l.acceleration.max),
         };
-        let legs = match def.hexapod_geometry() {
-            Some(_) => {
-                Some(
+        let legs = match (def.hexapod_geometry(), layout.hexapod) {
+            (Some(geometry), Some(hexapod)) => {
+                // The tapes give the legs' limits and Jacobian pattern.
+                let tapes =
                     RuntimeChain::new(def, Variant::Exact).map_err(|e| Error::LegCheck {
                         chain: def.name().to_owned(),
                         message: e.to_string(),
-                    })?,
-                )
+                    })?;
+                tapes.legs().map(|l| HexapodLegs::new(geometry, hexapod, l))
             }
-            None => None,
+            _ => None,
         };
         let envelope = Envelope::new(&limits, &names, settings.dt)?
-            .with_legs(legs.as_ref().and_then(|l| l.legs()));
+            .with_legs(legs.as_ref().map(|l| l as &dyn Legs));
         Ok(Washout {
             filters: Filters::new(&settings),
             desired: vec![(0.0, 0.0); names.len()],
@@ -899,17 +982,37 @@ impl Washout {
             g + k[2] * (r[2] - g) - lever[2],
         ];
         let r_ib = attitude(psi_d, phi, theta, psi, lay);
-        let demand: [f64; 3] = std::array::from_fn(|i| {
-            (0..3).map(|j| r_ib[i][j] * f_in[j]).sum::<f64>() - if i == 2 { g } else { 0.0 }
-        });
+        let turn = |v: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|i| (0..3).map(|j| r_ib[i][j] * v[j]).sum::<f64>())
+        };
+        let mut demand = turn(f_in);
+        demand[2] -= g;
         let a_hp: [f64; 3] = std::array::from_fn(|i| f.hp1[i].apply(f.hp2[i].apply(demand[i])));
-        let (rail, hex_xy) = match (lay.rails, hex) {
-            (Some(_), Some(_)) => {
-                let low = [0, 1].map(|c| f.rail_split[c].apply(a_hp[c]));
-                (low, [a_hp[0] - low[0], a_hp[1] - low[1]])
+        let (rail, hex_xy) = match lay.rails {
+            Some(_) => {
+                // The rails' own channel: the demand with the rails' gain
+                // and without the tilt's share of gravity (which their
+                // slower high-pass would pass, cancelling the tilt's cue),
+                // through the rails' high-pass.
+                let kr = s.rail_gain;
+                let rail_demand = turn([
+                    kr[0] * r[0] - lever[0],
+                    kr[1] * r[1] - lever[1],
+                    f_in[2] - g,
+                ]);
+                let a_rail =
+                    [0, 1].map(|c| f.rail_hp1[c].apply(f.rail_hp2[c].apply(rail_demand[c])));
+                if hex.is_some() {
+                    // The rails below the crossover, the hexapod its own
+                    // channel above it.
+                    let low = [0, 1].map(|c| f.rail_split[c].apply(a_rail[c]));
+                    let hex_low = [0, 1].map(|c| f.hex_split[c].apply(a_hp[c]));
+                    (low, [a_hp[0] - hex_low[0], a_hp[1] - hex_low[1]])
+                } else {
+                    (a_rail, [0.0; 2])
+                }
             }
-            (Some(_), None) => ([a_hp[0], a_hp[1]], [0.0; 2]),
-            _ => ([0.0; 2], [a_hp[0], a_hp[1]]),
+            None => ([0.0; 2], [a_hp[0], a_hp[1]]),
         };
         // 5. Desired accelerations per DoF.
         let rate_to_accel =
@@ -1074,7 +1177,7 @@ impl MotionCueing for Washout {
             };
         }
         self.envelope.clamp(&mut u[..n]);
-        let legs = self.legs.as_ref().and_then(|l| l.legs());
+        let legs = self.legs.as_ref().map(|l| l as &dyn Legs);
         if self.envelope.is_safe(legs, state, &u[..n]) {
             Command::new(&u[..n], Status::Solved, 0, 0)
         } else {
@@ -1128,6 +1231,94 @@ mod tests {
             let x = (0.37 * k as f64).sin() + if k > 100 { 1.0 } else { 0.0 };
             let sum = low.apply(x) + high.apply(x);
             assert!((sum - x).abs() < 1e-12, "{k}: {sum} vs {x}");
+        }
+    }
+
+    /// The Sapphire Space without its xy-drive: the same chain with the
+    /// hexapod's translations only.
+    fn sapphire_without_rails() -> (ChainDef, ChainDef) {
+        let text = include_str!("../../kinematics-gen/configs/sapphire-space.toml");
+        let file = Path::new("sapphire-space.toml");
+        let with = kinematics_gen::parse_config(text, file).unwrap();
+        let without: String = text
+            .replace("[[stages]]\nkind = \"xy-drive\"\n\n", "")
+            .replace("\"x_d\", \"y_d\", ", "")
+            .lines()
+            .filter(|l| !l.starts_with("x_d =") && !l.starts_with("y_d ="))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        (with, kinematics_gen::parse_config(&without, file).unwrap())
+    }
+
+    /// A lateral and longitudinal step at neutral: with the rails' channel
+    /// equal to the hexapod's, rails plus hexapod are the hexapod's channel
+    /// of the chain without rails at every sample (and every other DoF is
+    /// the same); with the slower default rails' channel the rails carry
+    /// the displacement and the hexapod only the onset.
+    #[test]
+    fn rails_split_the_translational_channel_by_frequency() {
+        let (with, without) = sapphire_without_rails();
+        let dt = 0.05;
+        let matched = WashoutSettings::builder()
+            .dt(dt)
+            .rail_gain([0.6, 0.6])
+            .rail_frequency([2.5, 2.5])
+            .rail_break(0.5)
+            .build()
+            .unwrap();
+        let (s9, s7) = (State::neutral(9).unwrap(), State::neutral(7).unwrap());
+        let step = |k: usize| {
+            let on = if k >= 10 { 1.0 } else { 0.0 };
+            [-1.5 * on, 2.0 * on, 9.81, 0.0, 0.0, 0.0]
+        };
+        let mut split = Washout::new(&with, matched.clone()).unwrap();
+        let mut alone = Washout::new(&without, matched).unwrap();
+        let (mut a9, mut a7) = ([0.0; 9], [0.0; 7]);
+        for k in 0..400 {
+            split.desired_accelerations(&s9, &step(k), &mut a9);
+            alone.desired_accelerations(&s7, &step(k), &mut a7);
+            // x_d, y_d, psi_d, x_h, y_h, … against psi_d, x_h, y_h, ….
+            for c in 0..2 {
+                let sum = a9[c] + a9[3 + c];
+                assert!(
+                    (sum - a7[1 + c]).abs() < 1e-12,
+                    "{k} {c}: {sum} {}",
+                    a7[1 + c]
+                );
+            }
+            for j in [0, 3, 4, 5, 6] {
+                assert_eq!(a9[2 + j], a7[j], "{k} {j}");
+            }
+        }
+        // The defaults: rails at 1 rad/s and 0.2 rad/s, the hexapod at 2.5
+        // and 0.5, crossover 1 rad/s. Displacements by double integration.
+        let mut w =
+            Washout::new(&with, WashoutSettings::builder().dt(dt).build().unwrap()).unwrap();
+        let (mut p, mut v) = ([0.0; 9], [0.0; 9]);
+        let (mut peak, mut late) = ([0.0f64; 9], [0.0f64; 9]);
+        for k in 0..600 {
+            w.desired_accelerations(&s9, &step(k), &mut a9);
+            for i in 0..9 {
+                (p[i], v[i]) = integrator::step(p[i], v[i], a9[i], dt);
+                peak[i] = peak[i].max(p[i].abs());
+                if k >= 10 + 60 {
+                    // 3 s after the step.
+                    late[i] = late[i].max(p[i].abs());
+                }
+            }
+        }
+        for c in 0..2 {
+            let (rail, hexapod) = (peak[c], peak[3 + c]);
+            assert!(
+                rail > 5.0 * hexapod,
+                "{c}: rails {rail} m, hexapod {hexapod} m"
+            );
+            assert!(late[3 + c] < 0.05 * rail, "{c}: {late:?}");
+            // Both washed out: back near neutral after 30 s.
+            assert!(
+                p[c].abs() < 0.05 * rail && p[3 + c].abs() < 0.05 * rail,
+                "{p:?}"
+            );
         }
     }
 

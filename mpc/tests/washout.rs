@@ -114,39 +114,6 @@ fn roles_come_from_the_stages_not_the_names() {
     }
 }
 
-/// The rails and the hexapod share the translational channel: on the
-/// Sapphire Space their surge commands sum to what the hexapod alone gets
-/// with the same filters, while the tilt is the same (small signals, no
-/// clamp, level attitude).
-#[test]
-fn rails_and_hexapod_split_the_translational_channel() {
-    let sapphire = Preset::SapphireSpace.chain();
-    // The Sapphire Space's hexapod alone: the same stage and limits.
-    let text = Preset::SapphireSpace.toml();
-    let hex_only = text
-        .replace("dof_order = [\"x_d\", \"y_d\", \"psi_d\", \"x_h\", \"y_h\", \"z_h\", \"phi\", \"theta\", \"psi\"]\n", "")
-        .replacen("[[stages]]\nkind = \"xy-drive\"\n", "", 1)
-        .replacen("[[stages]]\nkind = \"yaw-drive\"\n", "", 1)
-        .lines()
-        .filter(|l| !l.starts_with("x_d") && !l.starts_with("y_d") && !l.starts_with("psi_d"))
-        .collect::<Vec<_>>()
-        .join("\n");
-    let hex = parse_config(&hex_only, Path::new("hex.toml")).unwrap();
-    assert_eq!(hex.dofs().len(), 6);
-    let s = WashoutSettings::default();
-    let (mut a, mut b) = (
-        Washout::new(&sapphire, s.clone()).unwrap(),
-        Washout::new(&hex, s).unwrap(),
-    );
-    let (na, nb) = (State::neutral(9).unwrap(), State::neutral(6).unwrap());
-    let r = [0.5, 0.0, 9.81, 0.0, 0.0, 0.0];
-    // From neutral, one step: the command is the desired acceleration.
-    let (ca, cb) = (a.step(&na, &[r]), b.step(&nb, &[r]));
-    assert!(ca.qdd()[0] > 0.0 && ca.qdd()[3] > 0.0, "{:?}", ca.qdd());
-    assert!((ca.qdd()[0] + ca.qdd()[3] - cb.qdd()[0]).abs() < 1e-12);
-    assert_eq!(ca.qdd()[7], cb.qdd()[4]);
-}
-
 /// A `[washout]` table in a config: kinematics-gen accepts it, mpc reads
 /// it; a bad value is reported at its line and field.
 #[test]

@@ -178,7 +178,10 @@ struct Reference {
     yaw_split: Trapezoidal,
     hp2: [Trapezoidal; 3],
     hp1: [Trapezoidal; 3],
+    rail_hp2: [Trapezoidal; 2],
+    rail_hp1: [Trapezoidal; 2],
     rail_split: [Trapezoidal; 2],
+    hex_split: [Trapezoidal; 2],
     omega: [f64; 3],
     desired: Vec<(f64, f64)>,
 }
@@ -219,7 +222,12 @@ impl Reference {
                 Trapezoidal::high_pass2(s.hp_frequency()[i], s.hp_damping(), dt)
             }),
             hp1: [Trapezoidal::high_pass1(s.hp_break(), dt); 3],
+            rail_hp2: std::array::from_fn(|i| {
+                Trapezoidal::high_pass2(s.rail_frequency()[i], s.hp_damping(), dt)
+            }),
+            rail_hp1: [Trapezoidal::high_pass1(s.rail_break(), dt); 2],
             rail_split: [Trapezoidal::complementary(s.rail_crossover(), dt); 2],
+            hex_split: [Trapezoidal::complementary(s.rail_crossover(), dt); 2],
             omega: [0.0; 3],
             desired: vec![(0.0, 0.0); def.dofs().len()],
             s: s.clone(),
@@ -328,8 +336,22 @@ impl Reference {
         });
         let (rail, hex_xy) = match self.rails {
             Some(_) => {
-                let low = [0, 1].map(|c| self.rail_split[c].next(a[c]));
-                (low, [a[0] - low[0], a[1] - low[1]])
+                // The rails' own channel (their gain and high-pass) below
+                // the crossover, the hexapod's channel above it.
+                // Without the tilt's share of gravity: `R_IB (f_in − g e_z)`.
+                let kr = s.rail_gain();
+                let f_rail = [
+                    kr[0] * f_ref[0] - lever[0],
+                    kr[1] * f_ref[1] - lever[1],
+                    f_in[2] - g,
+                ];
+                let b = apply(&r_ib, f_rail);
+                let low = [0, 1].map(|c| {
+                    let h = self.rail_hp1[c].next(self.rail_hp2[c].next(b[c]));
+                    self.rail_split[c].next(h)
+                });
+                let hex_low = [0, 1].map(|c| self.hex_split[c].next(a[c]));
+                (low, [a[0] - hex_low[0], a[1] - hex_low[1]])
             }
             None => ([0.0; 2], [a[0], a[1]]),
         };
@@ -495,6 +517,8 @@ fn tilt_rises_at_its_rate_limit_to_the_tilted_share_of_gravity() {
                 settings.tilt_frequency(),
                 settings.hp_frequency()[axis],
                 settings.hp_break(),
+                settings.rail_frequency()[axis],
+                settings.rail_break(),
                 settings.rail_crossover(),
             ]
             .into_iter()

@@ -89,7 +89,7 @@ fn build(segments: &[Segment]) -> Vec<[f64; 6]> {
 
 /// A parameter set over the search ranges of `tune_washout` (log-uniform
 /// from the unit draws `u`).
-fn drawn(u: &[f64; 15]) -> WashoutSettings {
+fn drawn(u: &[f64; 20]) -> WashoutSettings {
     let log = |i: usize, lo: f64, hi: f64| lo * (hi / lo).powf(u[i]);
     WashoutSettings::builder()
         .dt(DT)
@@ -104,6 +104,9 @@ fn drawn(u: &[f64; 15]) -> WashoutSettings {
         .rate_frequency(log(12, 0.005, 10.0))
         .yaw_frequency(log(13, 0.005, 10.0))
         .yaw_crossover(log(14, 0.05, 20.0))
+        .rail_gain([log(15, 0.01, 1.0), log(16, 0.01, 1.0)])
+        .rail_frequency([log(17, 0.05, 20.0), log(18, 0.05, 20.0)])
+        .rail_break(log(19, 0.005, 10.0))
         .build()
         .unwrap()
 }
@@ -116,7 +119,7 @@ proptest! {
         preset in prop::sample::select(Preset::ALL.to_vec()),
         segments in prop::collection::vec(segment(), 1..8),
         shipped in any::<bool>(),
-        u in prop::array::uniform15(0.0..1.0f64),
+        u in prop::array::uniform20(0.0..1.0f64),
     ) {
         let refs = build(&segments);
         let settings = if shipped { global_washout(preset, DT) } else { drawn(&u) };

@@ -22,6 +22,7 @@ pub fn run(args: &TuneWashoutArgs) -> Result<String, CliError> {
     };
     let budget = TuningSettings::builder()
         .evaluations(args.evaluations)
+        .rail_use(args.min_rail_use)
         .build()?;
     let bar = progress_bar(args.evaluations, "tuning (evaluations)");
     let t = tune(
@@ -36,7 +37,7 @@ pub fn run(args: &TuneWashoutArgs) -> Result<String, CliError> {
         },
     )?;
     bar.finish_and_clear();
-    let text = table(&chain, &drives, args.dt, &t);
+    let text = table(&chain, &drives, args.dt, &budget, &t);
     match &args.output {
         Some(path) => {
             write_file(path, &text)?;
