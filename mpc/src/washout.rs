@@ -64,15 +64,14 @@
 //!    high-pass would pass that share and cancel the tilt's cue),
 //!    high-passed by `rail_frequency` (damping `hp_damping`) and
 //!    `rail_break`, slower than the hexapod's where the rails' stroke is
-//!    longer. With an xy-drive and a hexapod the
-//!    horizontal axes are split by frequency at `rail_crossover`
-//!    (complementary second-order pair, damping 1): the rails take their
-//!    channel below it, the hexapod its own channel above it. With the
-//!    rails' parameters equal to the hexapod's the two sum to the
-//!    hexapod's channel exactly at a level attitude; with a slower rails'
-//!    channel the rails
-//!    carry the low and mid frequencies that the hexapod's stroke cannot,
-//!    the tilt the sustained part. Each part is mapped to its stage's axes
+//!    longer. With an xy-drive and a hexapod the horizontal axes are
+//!    split by frequency at `rail_crossover` (complementary second-order
+//!    pair, damping 1): the rails take their channel below it, the
+//!    hexapod its own channel above it. With the rails' parameters equal
+//!    to the hexapod's the two sum to the hexapod's channel exactly at a
+//!    level attitude; with a slower rails' channel the rails carry the low
+//!    and mid frequencies that the hexapod's stroke cannot, the tilt the
+//!    sustained part. Each part is mapped to its stage's axes
 //!    (turned by the yaw-drive's angle when the stage rides on it; for the
 //!    hexapod on a turning yaw-drive, minus the rotating frame's
 //!    tangential, Coriolis and centripetal terms).

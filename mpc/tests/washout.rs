@@ -229,8 +229,10 @@ fn peak_tilt(sim: &mpc::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
 /// `data/drives/long-braking.csv`) the cabin's pitch reaches 5° and the f_x RMSE is
 /// at most 0.93 of doing nothing (the RMS of the reference's f_x); in the
 /// corner its roll reaches 3°; no fallback, no violation (the lane change
-/// too). The rails' use is printed, not asserted: the tunings do not give
-/// the rails 30 % (docs/RESULTS.md, "Issue 21").
+/// too); with an xy-drive the rails use at least 30 % of their range in
+/// the corner and the lane change (issue 21's target; Sapphire Space's
+/// lane change is held at its measured level, docs/RESULTS.md "Issue 21:
+/// the rails").
 #[test]
 fn shipped_tuning_renders_sustained_cues() {
     let dt = 0.05;
@@ -289,9 +291,10 @@ fn shipped_tuning_renders_sustained_cues() {
                     );
                     let ratio = m.rmse[0] / do_nothing;
                     // Issue 21's target is 0.93. Ruby Space's shipped table
-                    // misses it on the built-in braking (measured 0.938
-                    // after a 1000-evaluation search; the issue stays open
-                    // on it): held here at its measured level, so that a
+                    // misses it on the built-in braking (measured 0.936
+                    // with the rails' channel after a 1500-evaluation
+                    // search, 0.938 before it; the issue stays open on
+                    // it): held here at its measured level, so that a
                     // regression still fails.
                     let target = if preset == Preset::RubySpace && *name == "braking" {
                         0.94
@@ -308,6 +311,18 @@ fn shipped_tuning_renders_sustained_cues() {
                     format!("roll {:.2}°", roll.to_degrees()),
                 ),
                 _ => {}
+            }
+            if let (Some(rails), "corner" | "lane change") = (rails, *name) {
+                // Measured: Ruby Space 0.944 / 0.625, Sapphire Space
+                // 0.480 / 0.198 (corner / lane change). Sapphire's lane
+                // change misses 0.30: a y gain that reaches it runs the
+                // rails into their ends in the corner.
+                let target = if preset == Preset::SapphireSpace && *name == "lane change" {
+                    0.19
+                } else {
+                    0.30
+                };
+                check(rails >= target, format!("rails {rails:.3} of their range"));
             }
         }
     }
