@@ -90,7 +90,7 @@
 //!
 //! `step` allocates nothing of its own; Clarabel 0.11.1's `solve` makes one
 //! allocation (its timer map, rebuilt on every solve; no setting avoids it),
-//! so a step allocates once per QP; `tests/no_alloc.rs` proves it.
+//! so a step allocates once per QP; `tests/it/no_alloc.rs` proves it.
 //!
 //! # A second solver
 //!

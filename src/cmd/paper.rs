@@ -18,7 +18,7 @@ use crate::output::{self, progress_bar, Csv};
 
 /// Sample step of the conditions and the variant comparison, s (the maxima
 /// change by less than 1e-6 m/s² from a refined search; see
-/// kinematics-gen/tests/paper_values.rs).
+/// kinematics-gen/tests/it/paper_values.rs).
 const DT: f64 = 0.001;
 /// Sample step of the sweep, s (maxima within 1e-4 m/s² of refined).
 const SWEEP_DT: f64 = 0.01;

@@ -3,7 +3,7 @@
 //! least 100,000 a second for 10 s while a drive is replayed; the loop
 //! keeps every deadline and every setpoint inside the limits. Its own
 //! file, so that no other test shares the two cores with the flood.
-mod live_support;
+use crate::live_support;
 
 use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};

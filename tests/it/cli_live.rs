@@ -2,7 +2,7 @@
 //! runs them against a vehicle simulation and a motion computer: the
 //! summary's counts, the setpoints inside the limits, the return to
 //! neutral at the end and on SIGTERM; `cue --preview` offline.
-mod live_support;
+use crate::live_support;
 
 use std::net::UdpSocket;
 use std::process::Command;

@@ -21,10 +21,9 @@
 //!   `vee(RᵀṘ)`, sums of O(1) products), round-off leaves ≲ 10 ulp of O(1),
 //!   i.e. ≲ 2e-15. A real dependence would be ≳ 1e-3 at generic states.
 
-#[path = "../kinematics-gen/tests/reference/mod.rs"]
-mod reference;
+use crate::reference;
 
-mod generated;
+use crate::generated;
 
 use generated::{kind, model, Module, Pattern};
 use kinematics_gen::{Preset, TapeChain};

@@ -5,10 +5,9 @@
 //! Tolerance `VALUE = 1e-12` absolute on O(10) outputs: both sides are a few
 //! flops on values ≤ 10 (round-off ~1e-15).
 
-#[path = "../kinematics-gen/tests/reference/mod.rs"]
-mod reference;
+use crate::reference;
 
-mod generated;
+use crate::generated;
 
 use generated::{kind, module, Module};
 use kinematics_gen::{Preset, TapeChain, Variant};

@@ -13,8 +13,7 @@
 //!   same argument; entries outside the pattern must vanish to `ABSENT`
 //!   (the legs depend on the hexapod's own six DoFs only, identically).
 
-#[path = "../kinematics-gen/tests/reference/mod.rs"]
-mod reference;
+use crate::reference;
 
 use kinematics_gen::{HexapodGeometry, LegBound, Preset, TapeChain, Variant};
 use mpc::{Chain, LegOutputs};

@@ -7,10 +7,9 @@
 //! Tolerance `VALUE = 1e-12` absolute on O(10) outputs, as in
 //! `generated_chains.rs` (round-off ≲ 2e-13).
 
-#[path = "../kinematics-gen/tests/reference/mod.rs"]
-mod reference;
+use crate::reference;
 
-mod generated;
+use crate::generated;
 
 use generated::{kind, module, Module};
 use kinematics_gen::{Preset, Variant};

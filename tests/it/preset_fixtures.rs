@@ -4,8 +4,7 @@
 //! these tests keep the files up to date. Run with `UPDATE_FIXTURES=1` to
 //! rewrite them and review the diff.
 
-#[path = "../codegen/tests/common/fixture.rs"]
-mod fixture;
+use crate::fixture;
 
 use std::path::Path;
 

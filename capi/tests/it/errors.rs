@@ -139,7 +139,7 @@ fn unknown_presets_and_missing_files_give_unknown_chain() {
 #[test]
 fn invalid_configuration_files_give_config_with_file_line_and_field() {
     let code = ErrorCode::Config as i32;
-    let text = include_str!("../../kinematics-gen/configs/hexapod.toml");
+    let text = include_str!("../../../kinematics-gen/configs/hexapod.toml");
     // A limit of the wrong sign, at line 17 of the file.
     let original = "phi = { position = 20.0,";
     assert_eq!(

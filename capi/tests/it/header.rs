@@ -1,5 +1,5 @@
 //! `include/cuegen.h` is what cbindgen generates from the sources now;
-//! `CUEGEN_UPDATE_HEADER=1 cargo test -p cuegen-capi --test header`
+//! `CUEGEN_UPDATE_HEADER=1 cargo test -p cuegen-capi --test it header`
 //! rewrites it.
 
 use std::path::Path;
@@ -23,7 +23,7 @@ fn header_is_current() {
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == generated,
-        "{} is stale: run `CUEGEN_UPDATE_HEADER=1 cargo test -p cuegen-capi --test header`",
+        "{} is stale: run `CUEGEN_UPDATE_HEADER=1 cargo test -p cuegen-capi --test it header`",
         path.display()
     );
     for name in [

@@ -1,7 +1,7 @@
 //! `cuegen_chain_eval` allocates nothing; `cuegen_mpc_step` allocates
 //! nothing of its own after `cuegen_mpc_new`, on success and on every
 //! error path: a solved step makes exactly the one allocation Clarabel's
-//! `solve` makes (its timer map, `mpc/tests/no_alloc.rs`), a step that
+//! `solve` makes (its timer map, `mpc/tests/it/no_alloc.rs`), a step that
 //! solves nothing makes none.
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -286,7 +286,7 @@ pub fn generate() -> String {
             pub cols: &'static [usize],
         }
         /// Every case, in the order of `common::cases::cases()`.
-        /// Regenerate with `UPDATE_FIXTURES=1 cargo test -p cuegen-codegen --test fixtures`.
+        /// Regenerate with `UPDATE_FIXTURES=1 cargo test -p cuegen-codegen --test it fixtures`.
         pub const CASES: [Case; #n] = [#(#table),*];
     });
     format_file(items).expect("the fixture parses")

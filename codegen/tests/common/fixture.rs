@@ -1,5 +1,5 @@
 //! Committed expected-output files checked against what the code produces
-//! now (also used by the workspace's `tests/preset_fixtures.rs`).
+//! now (also used by the workspace's `tests/it/preset_fixtures.rs`).
 
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 //! cheaper one; the sparsity pattern holds exactly the entries that are not
 //! identically zero, in consistent CSC form.
 
-mod common;
+use crate::common;
 
 use codegen::{Expr, Function, Graph, Jacobian, JacobianMode, SparsityPattern};
 use common::ast::Ast;

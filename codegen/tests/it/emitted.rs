@@ -3,9 +3,9 @@
 //! matches direct evaluation of the independent trees: values within their
 //! rounding-error bound, Jacobians within the central-difference tolerance.
 
-mod common;
+use crate::common;
 
-include!("fixtures/generated.rs");
+include!("../fixtures/generated.rs");
 
 use codegen::Graph;
 use codegen::SplitMix64 as Rng;

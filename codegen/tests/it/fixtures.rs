@@ -2,7 +2,7 @@
 //! generator in `tests/common/cases.rs` produces now, byte for byte, and
 //! generation is deterministic. Run with `UPDATE_FIXTURES=1` to rewrite it.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -3,7 +3,7 @@
 //! multiplications shared per base, subtractions as one instruction; the
 //! emitted code and the tape run the same instruction list.
 
-mod common;
+use crate::common;
 
 use codegen::{Expr, Function, Graph};
 use common::cases::cases;

@@ -4,7 +4,7 @@
 //! tape's Jacobian matches central differences to their error bound, and
 //! forward, reverse and dual-number derivatives agree to theirs.
 
-mod common;
+use crate::common;
 
 use codegen::{Expr, Function, Graph, JacobianMode, Tape};
 use common::ast::{Ast, Op, LEAF_CONSTANTS};

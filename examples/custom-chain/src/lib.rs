@@ -2,7 +2,7 @@
 //! hexapod from `rail-hexapod.toml`, a robot arm built in code), and
 //! [`cue`] runs MPC motion cueing on the generated rail hexapod. The
 //! README's "Using a chain from your own crate" quotes this file and
-//! `build.rs` (checked by `tests/readme.rs`).
+//! `build.rs` (checked by `tests/it/readme.rs`).
 
 include!(concat!(env!("OUT_DIR"), "/chains.rs"));
 

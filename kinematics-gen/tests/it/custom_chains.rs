@@ -7,7 +7,7 @@
 //! accelerations of a few m/s²), both sides do O(100) flops, so round-off is
 //! ~1e-14; the margin is 100.
 
-mod reference;
+use crate::reference;
 
 use std::path::Path;
 

@@ -14,7 +14,7 @@
 //! difference that counts as "differs" — the misprints change results by
 //! O(0.1–10) at the generic states, so this is far from both.
 
-mod reference;
+use crate::reference;
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use reference::{

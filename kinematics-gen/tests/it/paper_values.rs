@@ -24,7 +24,7 @@
 //! find in C3. The unrounded frequency π·90°/(180·3) = π/6 rad/s does not
 //! reproduce the paper (C1 would be 0.10); the paper used 0.5 rad/s.
 
-mod reference;
+use crate::reference;
 
 use nalgebra::Vector3;
 use reference::{exact, sinusoid_state, Axis, ChainKind, RotationTrajectory};

@@ -9,7 +9,7 @@
 //! ≲ 2e-9, round-off `1e-16·|f|/h` with `|f| ≲ 30` is ≲ 3e-10; `FD = 1e-7`
 //! leaves a margin of 30.
 
-mod reference;
+use crate::reference;
 
 use nalgebra::{Matrix3, Vector3};
 use num_dual::Dual64;

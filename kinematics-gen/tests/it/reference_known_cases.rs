@@ -7,7 +7,7 @@
 //! `EXACT = 1e-12` leaves a margin of 100 and is still ~1e10 below every
 //! effect the tests distinguish.
 
-mod reference;
+use crate::reference;
 
 use nalgebra::{Matrix3, Vector3};
 use reference::{

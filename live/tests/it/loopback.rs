@@ -12,7 +12,7 @@ use kinematics_gen::{Preset, Variant};
 use live::{replay, serve, Format, LiveError, ReplaySettings, Sample, ServeSettings};
 use mpc::{integrate, presets, MotionCueing, Scenario, State};
 
-mod common;
+use crate::common;
 
 use common::{assert_within_limits, controller, controller_on, free_port, receive, G, REST};
 

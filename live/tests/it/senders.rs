@@ -4,7 +4,7 @@
 //! truncated and replayed authenticated packets are dropped, a flood is
 //! drained within budget, Forza packets cue as `CUE1` does.
 
-mod common;
+use crate::common;
 
 use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::AtomicBool;

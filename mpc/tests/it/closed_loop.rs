@@ -7,7 +7,7 @@
 //! pass, while a regression that matters (losing tilt coordination puts
 //! the f_x RMSE of the step near 0.7) fails.
 
-mod common;
+use crate::common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod, G};
 use mpc::{simulate, Mode, Mpc, Settings, Simulation, State, Washout, WashoutSettings};

@@ -6,7 +6,7 @@
 //! build, docs/RESULTS.md "100 Hz") plus about 10 %; the targets
 //! are stated next to them where a case does not reach them.
 
-mod common;
+use crate::common;
 
 use kinematics_gen::Preset;
 use mpc::{Metrics, Scenario, Settings};

@@ -2,7 +2,7 @@
 //! wrong-sized states. Every case returns a command within the limits and
 //! is counted.
 
-mod common;
+use crate::common;
 
 use common::{advance, Hexapod, REST};
 use mpc::{FallbackAction, FallbackReason, Mpc, QpFailure, Settings, Solver, State, Status};

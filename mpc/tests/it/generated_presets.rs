@@ -2,7 +2,7 @@
 //! paper's Table I limits): every preset and mode runs a sustained
 //! longitudinal step inside its limits without fallbacks and pitches back.
 
-mod common;
+use crate::common;
 
 use common::{longitudinal_step, reference};
 use kinematics_gen::{Preset, Variant};

@@ -1,7 +1,7 @@
 //! Checks of the hand-written test chain by independent routes, since every
 //! closed-loop test relies on it.
 
-mod common;
+use crate::common;
 
 use common::{cross, Hexapod, CRP, G};
 use mpc::Chain;

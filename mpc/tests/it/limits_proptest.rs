@@ -3,7 +3,7 @@
 //! not the washout baseline ever leaves the limits, and every window with a
 //! non-finite row within the horizon falls back naming that row.
 
-mod common;
+use crate::common;
 
 use common::{Hexapod, REST};
 use mpc::{

@@ -11,7 +11,7 @@
 //! whatever the problem size or iteration count (the very first solve of a
 //! solver makes one more, growing the root timer map).
 
-mod common;
+use crate::common;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};

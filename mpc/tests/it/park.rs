@@ -1,6 +1,6 @@
 //! `Park`: back to neutral within the limits from any stoppable state.
 
-mod common;
+use crate::common;
 
 use common::{advance, limits, Hexapod, CRP};
 use mpc::{position_range, MotionCueing, Park, State};

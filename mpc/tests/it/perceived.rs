@@ -2,7 +2,7 @@
 //! perceived signals, Reid and Nahon's models) it cues better than the
 //! physical objective, and it stays as safe.
 
-mod common;
+use crate::common;
 
 use kinematics_gen::Preset;
 use mpc::{CueObjective, Metrics, Mode, Scenario, Settings};

@@ -1,6 +1,6 @@
 //! `Pipelined`: the MPC one tick ahead in a worker thread.
 
-mod common;
+use crate::common;
 
 use std::time::Duration;
 

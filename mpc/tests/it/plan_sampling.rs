@@ -1,7 +1,7 @@
 //! `Plan::sample`: commands at a servo rate faster than the MPC, exact
 //! between ticks and continuous across them.
 
-mod common;
+use crate::common;
 
 use common::{advance, lateral_sine, reference, Hexapod, CRP};
 use mpc::{Mpc, Settings, State};

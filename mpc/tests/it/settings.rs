@@ -1,7 +1,7 @@
 //! Settings defaults and validation, and the set-up errors of `Mpc::new`
 //! and `Washout::new`, each carrying its data.
 
-mod common;
+use crate::common;
 
 use common::Hexapod;
 use mpc::{Chain, Error, Limits, Mode, Mpc, Settings, Washout, WashoutSettings, Weights};

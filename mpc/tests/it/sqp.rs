@@ -1,6 +1,6 @@
 //! SQP against RTI on the MPC's own nonlinear cost.
 
-mod common;
+use crate::common;
 
 use common::{Hexapod, G};
 use mpc::{Blocking, Mode, Mpc, Settings, State, Status};

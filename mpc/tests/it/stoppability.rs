@@ -2,7 +2,7 @@
 //! braking stops inside the limits, so the plan is safe beyond its horizon,
 //! and even a very short horizon never leaves the workspace.
 
-mod common;
+use crate::common;
 
 use common::{limits, reference, Hexapod, REST};
 use mpc::{simulate, Mpc, Settings, State};

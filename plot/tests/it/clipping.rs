@@ -1,7 +1,7 @@
 //! Every series is clipped to its panel: data beyond fixed limits, huge
 //! values and line widths at the border leave no ink outside the plot area.
 
-mod common;
+use crate::common;
 
 use common::{decode, plot_area, time};
 use plot::{Figure, Series};

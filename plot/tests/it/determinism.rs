@@ -1,6 +1,6 @@
 //! The same figure gives byte-identical SVG and PNG output.
 
-mod common;
+use crate::common;
 
 use common::time;
 use plot::{Figure, Series};

@@ -1,7 +1,7 @@
 //! `Figure::save` writes an SVG and a PNG of the requested size that show
 //! the title, axis labels, legend and data.
 
-mod common;
+use crate::common;
 
 use common::{count_near, decode, time, BLUE, GREEN, VERMILLION};
 use plot::{Figure, LineStyle, Series};

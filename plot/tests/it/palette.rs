@@ -1,7 +1,7 @@
 //! Series get distinct (colour, dash) pairs from the palette, by position or
 //! by [`Series::color`], and their legend samples match them.
 
-mod common;
+use crate::common;
 
 use common::{attribute, elements, time};
 use plot::{Figure, LineStyle, Series};

@@ -2,7 +2,7 @@
 //! valid data (NaN, empty, a single point, data outside fixed limits) is drawn
 //! without panicking.
 
-mod common;
+use crate::common;
 
 use common::{count_near, decode, time, BLUE, VERMILLION};
 use plot::{Figure, PlotError, Series};
