@@ -2,10 +2,11 @@
 //! "content above 3 Hz" of the smoothness metrics.
 //!
 //! The convention is scipy's, `sosfiltfilt(butter(4, f_c, 'highpass',
-//! fs=1/dt, output='sos'), x)`, computed by the `sci-rs` crate, which
-//! translates those two functions (design by the bilinear transform with
-//! the cutoff prewarped, so the single-pass gain is exactly −3 dB at `f_c`;
-//! two second-order sections; steady-state initial conditions):
+//! fs=1/dt, output='sos'), x)`, written out here step by step as scipy
+//! computes it (design by the bilinear transform with the cutoff
+//! prewarped, so the single-pass gain is exactly −3 dB at `f_c`; two
+//! second-order sections; steady-state initial conditions), and checked
+//! against scipy on the committed fixture `mpc/tests/data/sosfiltfilt.txt`:
 //!
 //! - *Order.* 4 is the order of the designed filter. Run forward and then
 //!   backward, the phase cancels and the magnitude is squared: the overall
@@ -13,9 +14,10 @@
 //!   (effective order 8, −6 dB at `f_c`).
 //! - *Edges.* The signal is extended at both ends by an odd reflection
 //!   about its end samples (`2 x₀ − x_k`) of `3 · (2 · sections + 1) = 15`
-//!   samples, each pass starts from the filter's steady state for the first
-//!   sample it sees, and the extension is cut off again. A constant or a
-//!   ramp therefore gives (near) zero output, also at the ends.
+//!   samples (scipy's default `padlen`), each pass starts from the filter's
+//!   steady state for the first sample it sees (`sosfilt_zi` scaled by that
+//!   sample), and the extension is cut off again. A constant or a ramp
+//!   therefore gives (near) zero output, also at the ends.
 //! - *Sampling rate.* The prewarped design is valid for any cutoff below
 //!   Nyquist; near it the band above `f_c` is narrow but the response is
 //!   still the one above (at `dt = 0.05 s`, `f_c = 3 Hz` is 0.3 of
@@ -23,16 +25,110 @@
 //!   the filter is undefined: [`highpass`] returns `None`, as it does for
 //!   signals of at most 15 samples, too short for the extension.
 
-use sci_rs::signal::filter::design::{
-    butter_dyn, DigitalFilter, FilterBandType, FilterOutputType, Sos,
-};
-use sci_rs::signal::filter::sosfiltfilt_dyn;
+use nalgebra::Complex;
+use std::f64::consts::PI;
 
 /// Design order of the Butterworth filter (before the forward-backward
 /// pass doubles it).
 const ORDER: usize = 4;
+/// Second-order sections of the design.
+const SECTIONS: usize = ORDER / 2;
 /// Samples of odd extension at each end: `3 · (2 · sections + 1)`.
-const PAD: usize = 3 * (ORDER + 1);
+const PAD: usize = 3 * (2 * SECTIONS + 1);
+
+/// A second-order section `(b₀ + b₁ z⁻¹ + b₂ z⁻²) / (1 + a₁ z⁻¹ + a₂ z⁻²)`
+/// in transposed direct form II (scipy's `sosfilt`), with its state.
+#[derive(Clone, Copy, Debug)]
+struct Section {
+    b: [f64; 3],
+    /// `[a₁, a₂]` (`a₀ = 1`).
+    a: [f64; 2],
+    z: [f64; 2],
+}
+
+impl Section {
+    /// One sample through the section.
+    fn apply(&mut self, x: f64) -> f64 {
+        let y = self.b[0] * x + self.z[0];
+        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
+        self.z[1] = self.b[2] * x - self.a[1] * y;
+        y
+    }
+
+    /// The state of the section's step response at steady state (scipy's
+    /// `lfilter_zi`, in its closed form).
+    fn steady_state(&self) -> [f64; 2] {
+        let [b0, b1, b2] = self.b;
+        let [a1, a2] = self.a;
+        let z0 = ((b1 - a1 * b0) + (b2 - a2 * b0)) / ((1.0 + a1) + a2);
+        [z0, (1.0 + a1) * z0 - (b1 - a1 * b0)]
+    }
+
+    /// The section's gain at DC, `Σb / Σa`.
+    fn dc_gain(&self) -> f64 {
+        (self.b[0] + self.b[1] + self.b[2]) / ((1.0 + self.a[0]) + self.a[1])
+    }
+}
+
+/// scipy's `butter(4, cutoff_hz, 'highpass', fs=fs, output='sos')`: the
+/// analog prototype's poles `−exp(iπm/8)`, `m = −3, −1, 1, 3`, moved to a
+/// high-pass at the prewarped cutoff, mapped by the bilinear transform, and
+/// paired into sections by `zpk2sos`'s "nearest" rule (the poles nearest
+/// the unit circle in the last section; the gain in the first). The four
+/// zeros land on `z = 1`, so every section's numerator is `[1, −2, 1]`.
+/// Each operation is in scipy's order, so that the coefficients agree to
+/// rounding.
+fn butterworth_highpass(cutoff_hz: f64, fs: f64) -> [Section; SECTIONS] {
+    let one = Complex::new(1.0, 0.0);
+    let m_max = ORDER as isize;
+    let prototype: Vec<Complex<f64>> = (1 - m_max..m_max)
+        .step_by(2)
+        .map(|m| -Complex::new(0.0, PI * m as f64 / (2.0 * ORDER as f64)).exp())
+        .collect();
+    // iirfilter: normalise to Nyquist, then prewarp for fs = 2.
+    let wn = 2.0 * cutoff_hz / fs;
+    let warped = 2.0 * 2.0 * (PI * wn / 2.0).tan();
+    // lp2hp_zpk: p → w/p, the zeros to the origin, k = Re(1 / Π(−p)).
+    let analog: Vec<Complex<f64>> = prototype
+        .iter()
+        .map(|p| Complex::new(warped, 0.0) / p)
+        .collect();
+    let minus_p = prototype
+        .iter()
+        .fold(one, |acc, p| acc * (Complex::new(-1.0, 0.0) * p));
+    let k_analog = (one / minus_p).re;
+    // bilinear_zpk with fs = 2: z = (4 + s) / (4 − s); the zeros at s = 0
+    // go to z = 1 and contribute 4⁴ to the gain.
+    let fs2 = Complex::new(2.0 * 2.0, 0.0);
+    let digital: Vec<Complex<f64>> = analog.iter().map(|p| (fs2 + p) / (fs2 - p)).collect();
+    let zeros_gain = (0..ORDER).fold(one, |acc, _| acc * fs2);
+    let poles_gain = analog.iter().fold(one, |acc, p| acc * (fs2 - p));
+    let k = k_analog * (zeros_gain / poles_gain).re;
+    // zpk2sos: one pole of each conjugate pair, the "worst" (nearest the
+    // unit circle) taken first and placed last.
+    let mut upper: Vec<Complex<f64>> = digital.into_iter().filter(|p| p.im > 0.0).collect();
+    debug_assert_eq!(upper.len(), SECTIONS);
+    let mut sections = [Section {
+        b: [1.0, -2.0, 1.0],
+        a: [0.0; 2],
+        z: [0.0; 2],
+    }; SECTIONS];
+    for section in sections.iter_mut().rev() {
+        let worst = (0..upper.len())
+            .min_by(|&i, &j| {
+                let distance = |p: Complex<f64>| (1.0 - p.norm()).abs();
+                distance(upper[i]).total_cmp(&distance(upper[j]))
+            })
+            .expect("a pole is left for every section");
+        let p = upper.remove(worst);
+        // poly([p, p̄]) = [1, −2 Re p, Re p² + Im p²].
+        section.a = [-p.re + -p.re, p.re * p.re + p.im * p.im];
+    }
+    for b in &mut sections[0].b {
+        *b *= k;
+    }
+    sections
+}
 
 /// `x` (sampled every `dt` s) zero-phase high-pass filtered at `cutoff_hz`;
 /// `None` when the cutoff is not below Nyquist or `x` has at most 15
@@ -42,19 +138,42 @@ pub(crate) fn highpass(x: &[f64], dt: f64, cutoff_hz: f64) -> Option<Vec<f64>> {
     if !(cutoff_hz > 0.0 && cutoff_hz < fs / 2.0) || x.len() <= PAD {
         return None;
     }
-    let sos: Vec<Sos<f64>> = match butter_dyn(
-        ORDER,
-        vec![cutoff_hz],
-        Some(FilterBandType::Highpass),
-        Some(false),
-        Some(FilterOutputType::Sos),
-        Some(fs),
-    ) {
-        DigitalFilter::Sos(s) => s.sos,
-        _ => unreachable!("butter_dyn returns the requested SOS form"),
+    let design = butterworth_highpass(cutoff_hz, fs);
+    // sosfilt_zi: each section's steady state, scaled by the DC gain of the
+    // sections before it.
+    let mut steady = [[0.0; 2]; SECTIONS];
+    let mut scale = 1.0;
+    for (zi, section) in steady.iter_mut().zip(&design) {
+        let [z0, z1] = section.steady_state();
+        *zi = [scale * z0, scale * z1];
+        scale *= section.dc_gain();
+    }
+    // One pass of the cascade from the steady state of its first input.
+    let pass = |input: &mut dyn Iterator<Item = f64>, out: &mut Vec<f64>| {
+        let mut input = input.peekable();
+        let first = *input.peek().expect("the padded signal is not empty");
+        let mut cascade = design;
+        for (section, zi) in cascade.iter_mut().zip(&steady) {
+            section.z = [zi[0] * first, zi[1] * first];
+        }
+        out.clear();
+        out.extend(input.map(|v| cascade.iter_mut().fold(v, |v, s| s.apply(v))));
     };
-    debug_assert_eq!(2 * sos.len() + 1, PAD / 3);
-    Some(sosfiltfilt_dyn(x.iter(), &sos))
+    // Odd extension: 2 x₀ − x[PAD..0] before, 2 x_last − x[last−1..last−PAD]
+    // after.
+    let (first, last) = (x[0], x[x.len() - 1]);
+    let before = (1..=PAD).rev().map(|k| 2.0 * first - x[k]);
+    let after = (1..=PAD).map(|k| 2.0 * last - x[x.len() - 1 - k]);
+    let mut forward = Vec::with_capacity(x.len() + 2 * PAD);
+    pass(
+        &mut before.chain(x.iter().copied()).chain(after),
+        &mut forward,
+    );
+    let mut backward = Vec::with_capacity(forward.len());
+    pass(&mut forward.iter().rev().copied(), &mut backward);
+    let mut y: Vec<f64> = backward[PAD..PAD + x.len()].to_vec();
+    y.reverse();
+    Some(y)
 }
 
 #[cfg(test)]
@@ -210,5 +329,96 @@ mod tests {
         assert!(highpass(&x, 0.15, 3.0).is_some());
         assert!(highpass(&x[..15], 0.01, 3.0).is_none());
         assert!(highpass(&x[..16], 0.01, 3.0).is_some());
+    }
+
+    /// One case of the scipy fixture.
+    struct Case {
+        dt: f64,
+        cutoff_hz: f64,
+        sos: Vec<[f64; 6]>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+    }
+
+    /// The cases of `mpc/tests/data/sosfiltfilt.txt` (its generator,
+    /// `sosfiltfilt.py` beside it, describes the format).
+    fn scipy_fixture() -> Vec<Case> {
+        let text = include_str!("../tests/data/sosfiltfilt.txt");
+        let mut cases: Vec<Case> = Vec::new();
+        for line in text.lines().filter(|l| !l.starts_with('#')) {
+            let mut words = line.split_whitespace();
+            let head = words.next().expect("no empty lines");
+            let number = |w: &str| w.parse::<f64>().expect("a float");
+            match head {
+                "case" => {
+                    let v: Vec<f64> = words.map(number).collect();
+                    cases.push(Case {
+                        dt: v[0],
+                        cutoff_hz: v[1],
+                        sos: Vec::new(),
+                        x: Vec::with_capacity(v[2] as usize),
+                        y: Vec::with_capacity(v[2] as usize),
+                    });
+                }
+                "sos" => {
+                    let v: Vec<f64> = words.map(number).collect();
+                    let case = cases.last_mut().expect("a case first");
+                    case.sos.push(v.try_into().expect("six coefficients"));
+                }
+                x => {
+                    let case = cases.last_mut().expect("a case first");
+                    case.x.push(number(x));
+                    case.y.push(number(words.next().expect("x and y")));
+                }
+            }
+        }
+        cases
+    }
+
+    /// Against scipy 1.17.1 on the committed fixture (the three rates of
+    /// the metric at 3 Hz, the shortest signal the extension allows, a
+    /// 7.5 Hz cutoff): every section coefficient agrees to 1e-12 of the
+    /// largest in its section, every output sample to 1e-12 of the largest
+    /// output of its case.
+    #[test]
+    fn matches_the_scipy_fixture() {
+        let cases = scipy_fixture();
+        assert_eq!(cases.len(), 5);
+        for case in &cases {
+            let name = format!(
+                "dt {} cutoff {} Hz, {} samples",
+                case.dt,
+                case.cutoff_hz,
+                case.x.len()
+            );
+            let design = butterworth_highpass(case.cutoff_hz, 1.0 / case.dt);
+            assert_eq!(design.len(), case.sos.len(), "{name}");
+            for (section, want) in design.iter().zip(&case.sos) {
+                let got = [
+                    section.b[0],
+                    section.b[1],
+                    section.b[2],
+                    1.0,
+                    section.a[0],
+                    section.a[1],
+                ];
+                let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (g, w) in got.iter().zip(want) {
+                    assert!(
+                        (g - w).abs() <= 1e-12 * scale,
+                        "{name}: sections {got:?} vs scipy {want:?}"
+                    );
+                }
+            }
+            let y = highpass(&case.x, case.dt, case.cutoff_hz).unwrap();
+            assert_eq!(y.len(), case.y.len(), "{name}");
+            let scale = case.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (k, (a, b)) in y.iter().zip(&case.y).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-12 * scale,
+                    "{name}: sample {k}: {a} vs scipy {b}"
+                );
+            }
+        }
     }
 }
