@@ -9,9 +9,9 @@ use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criteri
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
 use faer::linalg::matmul::matmul;
-use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
 use faer::{Accum, MatMut, MatRef, Par};
+use qp::dense;
 
 /// A symmetric positive definite `n × n` matrix (column-major).
 fn spd(n: usize) -> Vec<f64> {
@@ -28,35 +28,6 @@ fn spd(n: usize) -> Vec<f64> {
     a
 }
 
-/// The hand-written Cholesky (as `qp::dense::cholesky`).
-fn cholesky(a: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[k * n + j] * a[k * n + j];
-        }
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[j * n + i];
-            for k in 0..j {
-                s -= a[k * n + i] * a[k * n + j];
-            }
-            a[j * n + i] = s / d;
-        }
-    }
-    true
-}
-
-fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
-    for (y, &x) in y.iter_mut().zip(x) {
-        *y += s * x;
-    }
-}
-
 fn kernels(c: &mut Criterion) {
     for nu in [6usize, 9] {
         let (nx, nz) = (3 * nu, 4 * nu);
@@ -65,25 +36,19 @@ fn kernels(c: &mut Criterion) {
         for j in 0..nu {
             l[j * nu..(j + 1) * nu].copy_from_slice(&h[j * nz..j * nz + nu]);
         }
-        assert!(cholesky(&mut l, nu));
+        assert!(dense::cholesky(&mut l, nu, nu, 0.0));
         let mut group = c.benchmark_group(format!("nu{nu}"));
         // Gain by rows (the hand-written layout) and by faer's triangular
         // solve on the column-major `H_ux` block.
         let mut rows = vec![0.0; nu * nx];
         group.bench_function(BenchmarkId::new("gain", "hand"), |b| {
             b.iter(|| {
-                for a in 0..nu {
-                    let (done, rest) = rows.split_at_mut(a * nx);
-                    let row = &mut rest[..nx];
+                for (a, row) in rows.chunks_exact_mut(nx).enumerate() {
                     for (j, r) in row.iter_mut().enumerate() {
                         *r = h[(nu + j) * nz + a];
                     }
-                    for b in 0..a {
-                        axpy(-l[b * nu + a], &done[b * nx..(b + 1) * nx], row);
-                    }
-                    let inv = 1.0 / l[a * nu + a];
-                    row.iter_mut().for_each(|v| *v *= inv);
                 }
+                dense::solve_lower_rows(&l, nu, &mut rows, nx);
                 black_box(&rows);
             })
         });
@@ -106,10 +71,8 @@ fn kernels(c: &mut Criterion) {
             b.iter(|| {
                 for (j, col) in p.chunks_exact_mut(nx).enumerate() {
                     col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
-                    for row in rows.chunks_exact(nx) {
-                        axpy(-row[j], row, col);
-                    }
                 }
+                dense::subtract_gram(&rows, nx, &mut p);
                 black_box(&p);
             })
         });
@@ -124,50 +87,6 @@ fn kernels(c: &mut Criterion) {
                 black_box(&p);
             })
         });
-        // The lower triangle only, mirrored (what the solver reads).
-        group.bench_function(BenchmarkId::new("cost_to_go", "hand_lower"), |b| {
-            b.iter(|| {
-                for j in 0..nx {
-                    let col = &mut p[j * nx + j..(j + 1) * nx];
-                    col.copy_from_slice(&h[(nu + j) * nz + nu + j..(nu + j + 1) * nz]);
-                    for row in rows.chunks_exact(nx) {
-                        axpy(-row[j], &row[j..], col);
-                    }
-                }
-                for j in 0..nx {
-                    for i in j + 1..nx {
-                        p[i * nx + j] = p[j * nx + i];
-                    }
-                }
-                black_box(&p);
-            })
-        });
-        group.bench_function(BenchmarkId::new("cost_to_go", "faer_lower"), |b| {
-            b.iter(|| {
-                for (j, col) in p.chunks_exact_mut(nx).enumerate() {
-                    col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
-                }
-                let m = MatRef::from_column_major_slice(&cols, nu, nx);
-                let dst = MatMut::from_column_major_slice_mut(&mut p, nx, nx);
-                triangular::matmul(
-                    dst,
-                    BlockStructure::TriangularLower,
-                    Accum::Add,
-                    m.transpose(),
-                    BlockStructure::Rectangular,
-                    m,
-                    BlockStructure::Rectangular,
-                    -1.0,
-                    Par::Seq,
-                );
-                for j in 0..nx {
-                    for i in j + 1..nx {
-                        p[i * nx + j] = p[j * nx + i];
-                    }
-                }
-                black_box(&p);
-            })
-        });
         // Cholesky of `H_uu`.
         let huu: Vec<f64> = (0..nu)
             .flat_map(|j| h[j * nz..j * nz + nu].to_vec())
@@ -176,7 +95,7 @@ fn kernels(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("cholesky", "hand"), |b| {
             b.iter(|| {
                 work.copy_from_slice(&huu);
-                black_box(cholesky(&mut work, nu));
+                black_box(dense::cholesky(&mut work, nu, nu, 0.0));
             })
         });
         let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(

@@ -6,7 +6,7 @@
 /// dimension `ld`) in place, with `shift` added to the diagonal; the
 /// strict upper triangle is left as it was. `false` if a pivot is not
 /// positive and finite.
-pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, shift: f64) -> bool {
+pub fn cholesky(a: &mut [f64], n: usize, ld: usize, shift: f64) -> bool {
     for j in 0..n {
         let mut d = a[j * ld + j] + shift;
         for k in 0..j {
@@ -31,7 +31,7 @@ pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, shift: f64) -> bool {
 }
 
 /// `x ← L⁻¹ x` for the lower factor `l` (`n × n`, leading dimension `ld`).
-pub(crate) fn solve_lower(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
+pub fn solve_lower(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
     for j in 0..n {
         let xj = x[j] / l[j * ld + j];
         x[j] = xj;
@@ -42,7 +42,7 @@ pub(crate) fn solve_lower(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
 }
 
 /// `x ← L⁻ᵀ x` for the lower factor `l`.
-pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
+pub fn solve_lower_transposed(l: &[f64], n: usize, ld: usize, x: &mut [f64]) {
     for j in (0..n).rev() {
         let mut s = x[j];
         for i in j + 1..n {
@@ -54,7 +54,7 @@ pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, ld: usize, x: &mut [f6
 
 /// `y ← y + s·x` (dense, equal lengths).
 #[inline]
-pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+pub fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
     for (y, &x) in y.iter_mut().zip(x) {
         *y += s * x;
     }
@@ -63,7 +63,7 @@ pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
 /// `xᵀy` (dense, equal lengths), in four partial sums so that it
 /// vectorises.
 #[inline]
-pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
+pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
     let (xr, yr) = (xc.remainder(), yc.remainder());
@@ -76,9 +76,34 @@ pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// `M ← L⁻¹ M` for the lower factor `l` (`n × n`, column-major) and `M`
+/// stored by rows (`n` rows of length `cols`): forward substitution on
+/// whole rows, so the inner loops run along contiguous memory.
+pub fn solve_lower_rows(l: &[f64], n: usize, m: &mut [f64], cols: usize) {
+    for a in 0..n {
+        let (done, rest) = m.split_at_mut(a * cols);
+        let row = &mut rest[..cols];
+        for b in 0..a {
+            axpy(-l[b * n + a], &done[b * cols..(b + 1) * cols], row);
+        }
+        let inv = 1.0 / l[a * n + a];
+        row.iter_mut().for_each(|v| *v *= inv);
+    }
+}
+
+/// `P ← P − MᵀM` for `M` stored by rows (of length `cols`) and `P`
+/// (`cols × cols`, column-major), column by column.
+pub fn subtract_gram(m: &[f64], cols: usize, p: &mut [f64]) {
+    for (j, col) in p.chunks_exact_mut(cols).enumerate() {
+        for row in m.chunks_exact(cols) {
+            axpy(-row[j], row, col);
+        }
+    }
+}
+
 /// `a ← a + s·v vᵀ` on the entries `idx` of the `ld × ld` matrix `a`
 /// (both triangles), with `v` dense.
-pub(crate) fn rank1_on(a: &mut [f64], ld: usize, idx: &[usize], v: &[f64], s: f64) {
+pub fn rank1_on(a: &mut [f64], ld: usize, idx: &[usize], v: &[f64], s: f64) {
     for &j in idx {
         let sj = s * v[j];
         if sj == 0.0 {

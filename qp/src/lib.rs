@@ -45,26 +45,35 @@
 //!
 //! # Kernels: faer against the solver's own loops
 //!
-//! The stage kernels are small dense loops (`dense.rs` and the recursion
-//! in `riccati.rs`), measured against faer 0.21 (the design's dense
-//! linear algebra) at the presets' stage sizes with `cargo bench -p
-//! cuegen-qp --features faer-kernels --bench kernels` (shared 2-core AMD
-//! EPYC VM, load about 9, so read the ratios): for `nu = 9, nx = 27`
-//! (Sapphire Space) the gain `M = L⁻¹ H_ux` took 0.69 µs with faer's
-//! triangular solve and 0.96 µs by rows, `P = H_xx − MᵀM` 2.0 µs with
-//! faer's `matmul` and 3.4 µs by column updates, the Cholesky factor of
-//! `H_uu` 2.1 µs with faer and 0.27 µs by the loops. In the solver, on
-//! the same machine, the urban drive at 100 Hz (1500 steps of Sapphire
-//! Space) took 0.93× the time with the loops than with faer for the gain
-//! and `P` (median of five alternating pairs), and 0.90× that of the
-//! first, column-wise loops: the recursion is about 15 % of a step, and
-//! faer's per-call dispatch costs more there than its kernels save. So
-//! the loops stay and faer is used only by the comparison bench.
+//! The stage kernels are small dense loops (`dense.rs`), measured against
+//! faer 0.21 (the design's dense linear algebra, with `std` for its
+//! run-time SIMD dispatch) at the presets' stage sizes with `cargo bench
+//! -p cuegen-qp --features faer-kernels --bench kernels` (shared 2-core
+//! AMD EPYC VM, load 1.7). Medians, loops against faer:
+//!
+//! | kernel | `nu = 6, nx = 18` (hexapod) | `nu = 9, nx = 27` (Sapphire Space) |
+//! |---|---|---|
+//! | gain `M = L⁻¹ H_ux` | 0.20 / 0.24 µs | 0.64 / 0.45 µs |
+//! | `P = H_xx − MᵀM` | 0.66 / 0.86 µs | 2.23 / 1.19 µs |
+//! | Cholesky of `H_uu` | 0.11 / 0.99 µs | 0.25 / 1.62 µs |
+//!
+//! So the loops are faster at six inputs and for every Cholesky, and
+//! faer's triangular solve and `matmul` are faster at nine inputs, by
+//! about 1.2 µs a stage. That is about 5 % of a Sapphire Space step at
+//! 100 Hz (13 stages, 6.6 iterations). The one comparison inside the
+//! solver so far used faer without `std`, its scalar fallback, and
+//! favoured the loops (0.93× the time); it has to be redone with `std`
+//! before faer replaces the loops at nine inputs.
 #![warn(missing_docs)]
 
 mod clarabel_qp;
 mod clarabel_stage;
+#[cfg(not(feature = "faer-kernels"))]
 mod dense;
+/// The solver's dense kernels, open to the comparison bench.
+#[cfg(feature = "faer-kernels")]
+#[doc(hidden)]
+pub mod dense;
 mod outcome;
 mod riccati;
 mod stage_qp;

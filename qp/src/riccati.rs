@@ -80,11 +80,9 @@ struct StageIndex {
     /// side of every row (`2r`, `2r + 1`), every quadratic row, every
     /// slack's `ζ ≥ 0`.
     kinds: Vec<Kind>,
-    /// Position in `kinds` of the upper and lower side of every row, of
-    /// every quad and slack.
-    row_sides: Vec<[usize; 2]>,
-    quad_pos: Vec<usize>,
-    slack_pos: Vec<usize>,
+    /// The stage's rows and quadratic rows.
+    rows: usize,
+    quads: usize,
     /// First slack of the stage in the global `ζ`.
     zeta: usize,
     /// Rows and quads of every slack (CSR).
@@ -92,6 +90,23 @@ struct StageIndex {
     slack_rows: Vec<usize>,
     slack_quads_ptr: Vec<usize>,
     slack_quads: Vec<usize>,
+}
+
+impl StageIndex {
+    /// Position in `kinds` of row `r`'s upper and lower side.
+    fn row_sides(&self, r: usize) -> [usize; 2] {
+        [2 * r, 2 * r + 1]
+    }
+
+    /// Position in `kinds` of quadratic row `q`.
+    fn quad_pos(&self, q: usize) -> usize {
+        2 * self.rows + q
+    }
+
+    /// Position in `kinds` of slack `j`'s `ζ_j ≥ 0`.
+    fn slack_pos(&self, j: usize) -> usize {
+        2 * self.rows + self.quads + j
+    }
 }
 
 /// A step shorter than this makes no progress; [`STALL_STEPS`] of them in
@@ -198,24 +213,10 @@ impl RiccatiSolver {
         let (mut first, mut zeta, mut rows, mut quads) = (0, 0, 0, 0);
         let (mut row_first, mut quad_first) = (Vec::new(), Vec::new());
         for s in &qp.stages {
-            let mut kinds = Vec::new();
-            let mut row_sides = Vec::with_capacity(s.rows.len());
-            for r in 0..s.rows.len() {
-                row_sides.push([kinds.len(), kinds.len() + 1]);
-                kinds.push(Kind::Upper(r));
-                kinds.push(Kind::Lower(r));
-            }
-            let quad_pos = (0..s.quads.len())
-                .map(|q| {
-                    kinds.push(Kind::Quad(q));
-                    kinds.len() - 1
-                })
-                .collect();
-            let slack_pos = (0..s.penalties.len())
-                .map(|_| {
-                    kinds.push(Kind::Slack);
-                    kinds.len() - 1
-                })
+            let kinds: Vec<Kind> = (0..s.rows.len())
+                .flat_map(|r| [Kind::Upper(r), Kind::Lower(r)])
+                .chain((0..s.quads.len()).map(Kind::Quad))
+                .chain((0..s.penalties.len()).map(|_| Kind::Slack))
                 .collect();
             let nslack = s.penalties.len();
             let csr = |of: &dyn Fn(usize) -> Option<usize>, count: usize| {
@@ -250,9 +251,8 @@ impl RiccatiSolver {
             index.push(StageIndex {
                 first,
                 kinds,
-                row_sides,
-                quad_pos,
-                slack_pos,
+                rows: s.rows.len(),
+                quads: s.quads.len(),
                 zeta,
                 slack_rows_ptr,
                 slack_rows,
@@ -365,20 +365,20 @@ impl RiccatiSolver {
     /// Multipliers of a row of stage `k` (upper side, lower side).
     pub fn row_multipliers(&self, k: usize, row: usize) -> (f64, f64) {
         let s = &self.index[k];
-        let [up, lo] = s.row_sides[row];
+        let [up, lo] = s.row_sides(row);
         (self.lambda[s.first + up], self.lambda[s.first + lo])
     }
 
     /// Multiplier of quadratic row `q` of stage `k`.
     pub fn quad_multiplier(&self, k: usize, q: usize) -> f64 {
         let s = &self.index[k];
-        self.lambda[s.first + s.quad_pos[q]]
+        self.lambda[s.first + s.quad_pos(q)]
     }
 
     /// Multiplier of `ζ_j ≥ 0` of stage `k`.
     pub fn slack_multiplier(&self, k: usize, j: usize) -> f64 {
         let s = &self.index[k];
-        self.lambda[s.first + s.slack_pos[j]]
+        self.lambda[s.first + s.slack_pos(j)]
     }
 
     /// Multiplier of the dynamics that define `x_k`, `k ∈ 1..=M` (the
@@ -552,12 +552,6 @@ impl RiccatiSolver {
             *z += margin;
         }
         self.evaluate_inequalities(qp);
-        for i in 0..self.t.len() {
-            self.t[i] = -self.rp[i];
-            self.lambda[i] = self.rp[i];
-        }
-        shift_interior(&mut self.t);
-        shift_interior(&mut self.lambda);
         if warm {
             // The last solution's multipliers, each at least
             // `WARM_MULTIPLIER_FLOOR`, and every slack `t` at least
@@ -569,6 +563,12 @@ impl RiccatiSolver {
             }
             return;
         }
+        for i in 0..self.t.len() {
+            self.t[i] = -self.rp[i];
+            self.lambda[i] = self.rp[i];
+        }
+        shift_interior(&mut self.t);
+        shift_interior(&mut self.lambda);
         // `ζ ≥ 0`'s multipliers from the slacks' stationarity
         // `p − Σ λ c − λ_0 = 0` (at least the rows' shifted level).
         let floor = self.lambda.iter().fold(f64::INFINITY, |m, &l| m.min(l));
@@ -584,7 +584,7 @@ impl RiccatiSolver {
                         }
                     }
                 }
-                self.lambda[si.first + si.slack_pos[j]] = rest.max(floor);
+                self.lambda[si.first + si.slack_pos(j)] = rest.max(floor);
             }
         }
     }
@@ -600,7 +600,7 @@ impl RiccatiSolver {
                 let az = dot(&s.index[row.a.range()], &s.value[row.a.range()], zk);
                 self.row_az[self.row_first[k] + r] = az;
                 let relax = row.slack.map_or(0.0, |(j, c)| c * zeta[j]);
-                let [up, lo] = si.row_sides[r];
+                let [up, lo] = si.row_sides(r);
                 self.rp[si.first + up] = az - relax - row.hi;
                 self.rp[si.first + lo] = row.lo - az - relax;
             }
@@ -609,10 +609,10 @@ impl RiccatiSolver {
                 self.quad_w[self.quad_first[k] + qi] = w;
                 let dz = dot(&s.index[q.d.range()], &s.value[q.d.range()], zk);
                 let relax = q.slack.map_or(0.0, |(j, c)| c * zeta[j]);
-                self.rp[si.first + si.quad_pos[qi]] = w * w - q.e - dz - relax;
+                self.rp[si.first + si.quad_pos(qi)] = w * w - q.e - dz - relax;
             }
-            for (j, &p) in si.slack_pos.iter().enumerate() {
-                self.rp[si.first + p] = -zeta[j];
+            for (j, &zj) in zeta.iter().enumerate() {
+                self.rp[si.first + si.slack_pos(j)] = -zj;
             }
         }
     }
@@ -648,7 +648,7 @@ impl RiccatiSolver {
             }
             let w = &self.quad_w[self.quad_first[k]..];
             let lambda = &self.lambda[si.first..si.first + si.kinds.len()];
-            add_gradients(s, w, lambda, rd, zeta);
+            add_gradients(s, si, w, lambda, rd, zeta);
         }
         self.objective = objective;
         // Dynamics residuals and the full dual residual with `π`
@@ -721,7 +721,7 @@ impl RiccatiSolver {
                 }
             }
             for (qi, q) in s.quads.iter().enumerate() {
-                let p = si.first + si.quad_pos[qi];
+                let p = si.first + si.quad_pos(qi);
                 let (l, g) = (self.lambda[p], self.gamma[p]);
                 let w = self.quad_w[self.quad_first[k] + qi];
                 let (vi, vv) = (&s.index[q.v.range()], &s.value[q.v.range()]);
@@ -756,11 +756,11 @@ impl RiccatiSolver {
             for j in 0..s.penalties.len() {
                 self.members.clear();
                 self.arena.clear();
-                let g0 = self.gamma[si.first + si.slack_pos[j]];
+                let g0 = self.gamma[si.first + si.slack_pos(j)];
                 for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
                     let row = &s.rows[r];
                     let c = row.slack.expect("listed under its slack").1;
-                    let [up, lo] = si.row_sides[r];
+                    let [up, lo] = si.row_sides(r);
                     let (gu, gl) = (side(&self.gamma, si, up), side(&self.gamma, si, lo));
                     let start = self.arena.len();
                     for (&a, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
@@ -778,7 +778,7 @@ impl RiccatiSolver {
                 for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
                     let q = &s.quads[qi];
                     let c = q.slack.expect("listed under its slack").1;
-                    let g = self.gamma[si.first + si.quad_pos[qi]];
+                    let g = self.gamma[si.first + si.quad_pos(qi)];
                     let w = self.quad_w[self.quad_first[k] + qi];
                     quad_gradient(
                         s,
@@ -897,25 +897,17 @@ impl RiccatiSolver {
             // contiguous row of `M` or column of `P` (faer's kernels were
             // measured against these: `benches/kernels.rs`).
             let gain = &mut self.gain[k * nu * nx..(k + 1) * nu * nx];
-            for a in 0..nu {
-                let (done, rest) = gain.split_at_mut(a * nx);
-                let row = &mut rest[..nx];
+            for (a, row) in gain.chunks_exact_mut(nx).enumerate() {
                 for (j, r) in row.iter_mut().enumerate() {
                     *r = h[(nu + j) * nz + a];
                 }
-                for b in 0..a {
-                    dense::axpy(-l[b * nu + a], &done[b * nx..(b + 1) * nx], row);
-                }
-                let inv = 1.0 / l[a * nu + a];
-                row.iter_mut().for_each(|v| *v *= inv);
             }
+            dense::solve_lower_rows(l, nu, gain, nx);
             let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
             for (j, col) in p.chunks_exact_mut(nx).enumerate() {
                 col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
-                for row in gain.chunks_exact(nx) {
-                    dense::axpy(-row[j], row, col);
-                }
             }
+            dense::subtract_gram(gain, nx, p);
         }
         true
     }
@@ -937,7 +929,7 @@ impl RiccatiSolver {
             let zg = &mut self.zeta_grad[si.zeta..si.zeta + s.penalties.len()];
             zg.copy_from_slice(&self.rd_zeta[si.zeta..si.zeta + s.penalties.len()]);
             let rhs = &self.rhs[si.first..si.first + si.kinds.len()];
-            add_gradients(s, quad_w, rhs, g, zg);
+            add_gradients(s, si, quad_w, rhs, g, zg);
             for j in 0..s.penalties.len() {
                 let f = -zg[j] / self.zeta_pivot[si.zeta + j];
                 coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
@@ -1043,25 +1035,25 @@ impl RiccatiSolver {
                 self.dt[p] = -self.rp[p] - grad_step;
                 self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) / self.t[p];
             };
-            let rows = s.rows.len();
             for (r, row) in s.rows.iter().enumerate() {
                 let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
                 let ad = dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk);
-                set(2 * r, ad - relax);
-                set(2 * r + 1, -ad - relax);
+                let [up, lo] = si.row_sides(r);
+                set(up, ad - relax);
+                set(lo, -ad - relax);
             }
             for (qi, q) in s.quads.iter().enumerate() {
                 let w = self.quad_w[self.quad_first[k] + qi];
                 let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
                 set(
-                    2 * rows + qi,
+                    si.quad_pos(qi),
                     2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
                         - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
                         - relax,
                 );
             }
             for (j, &d) in dzeta.iter().enumerate() {
-                set(2 * rows + s.quads.len() + j, -d);
+                set(si.slack_pos(j), -d);
             }
         }
     }
@@ -1114,14 +1106,14 @@ fn coupling(
     for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
         let row = &s.rows[r];
         let c = row.slack.expect("listed under its slack").1;
-        let [up, lo] = si.row_sides[r];
+        let [up, lo] = si.row_sides(r);
         let scale = c * (gamma[si.first + lo] - gamma[si.first + up]);
         f(&s.index[row.a.range()], &s.value[row.a.range()], scale);
     }
     for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
         let q = &s.quads[qi];
         let c = q.slack.expect("listed under its slack").1;
-        let g = gamma[si.first + si.quad_pos[qi]];
+        let g = gamma[si.first + si.quad_pos(qi)];
         f(
             &s.index[q.v.range()],
             &s.value[q.v.range()],
@@ -1171,12 +1163,17 @@ fn shift_interior(v: &mut [f64]) {
 /// `gz ← gz + Σ w_i ∇_z g_i` and `gzeta ← gzeta + Σ w_i ∇_ζ g_i` over a
 /// stage's inequalities (`w` in their order; `quad_w` the stage's
 /// quadratic rows' `vᵀz + v0`).
-fn add_gradients(s: &Stage, quad_w: &[f64], w: &[f64], gz: &mut [f64], gzeta: &mut [f64]) {
-    // The stage's inequalities are its rows' two sides, then its quadratic
-    // rows, then its slacks' `ζ ≥ 0` (see `StageIndex`).
-    let rows = s.rows.len();
+fn add_gradients(
+    s: &Stage,
+    si: &StageIndex,
+    quad_w: &[f64],
+    w: &[f64],
+    gz: &mut [f64],
+    gzeta: &mut [f64],
+) {
     for (r, row) in s.rows.iter().enumerate() {
-        let (wu, wl) = (w[2 * r], w[2 * r + 1]);
+        let [up, lo] = si.row_sides(r);
+        let (wu, wl) = (w[up], w[lo]);
         let range = row.a.range();
         axpy_sparse(&s.index[range.clone()], &s.value[range], wu - wl, gz);
         if let Some((j, c)) = row.slack {
@@ -1184,7 +1181,7 @@ fn add_gradients(s: &Stage, quad_w: &[f64], w: &[f64], gz: &mut [f64], gzeta: &m
         }
     }
     for (qi, q) in s.quads.iter().enumerate() {
-        let wi = w[2 * rows + qi];
+        let wi = w[si.quad_pos(qi)];
         axpy_sparse(
             &s.index[q.v.range()],
             &s.value[q.v.range()],
@@ -1196,7 +1193,7 @@ fn add_gradients(s: &Stage, quad_w: &[f64], w: &[f64], gz: &mut [f64], gzeta: &m
             gzeta[j] -= wi * c;
         }
     }
-    for (g, &wi) in gzeta.iter_mut().zip(&w[2 * rows + s.quads.len()..]) {
+    for (g, &wi) in gzeta.iter_mut().zip(&w[si.slack_pos(0)..]) {
         *g -= wi;
     }
 }
@@ -1227,7 +1224,7 @@ fn side(gamma: &[f64], si: &StageIndex, pos: usize) -> f64 {
 }
 
 fn side_sum(gamma: &[f64], si: &StageIndex, r: usize) -> f64 {
-    let [up, lo] = si.row_sides[r];
+    let [up, lo] = si.row_sides(r);
     side(gamma, si, up) + side(gamma, si, lo)
 }
 
@@ -1485,7 +1482,7 @@ mod tests {
                         curvature = Some((v, 2.0 * s.lambda[si.first + p]));
                     }
                     Kind::Slack => {
-                        let j = si.slack_pos.iter().position(|&q| q == p).expect("a slack");
+                        let j = p - si.slack_pos(0);
                         grad[zeta0 + si.zeta + j] -= 1.0
                     }
                 }
