@@ -308,14 +308,7 @@ mod tests {
         let mut enc = BeamNgEncoder::new(G, dt);
         for k in 0..500 {
             let t = k as f64 * dt;
-            let y = [
-                2.0 * t.sin(),
-                -1.5 * (0.7 * t).cos(),
-                G + 0.2 * t.sin(),
-                0.05 * (1.3 * t).sin(),
-                0.04 * (0.9 * t).cos(),
-                0.3 * (0.5 * t).sin(),
-            ];
+            let y = crate::test_drive::cues(t, G);
             let packet = enc.next(&y);
             let decoded = BeamNgMotion::decode(&packet.encode()).unwrap();
             let s = decoded.to_sample(t, G, [0.0; 3]).unwrap();

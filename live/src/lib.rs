@@ -21,6 +21,8 @@ mod replay;
 mod serve;
 mod source;
 mod stream;
+#[cfg(test)]
+mod test_drive;
 
 pub use auth::{Key, KEY_LEN, TAG_LEN};
 pub use beamng::{BeamNgEncoder, BeamNgMotion, BEAMNG_LEN};
