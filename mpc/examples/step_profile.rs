@@ -4,7 +4,7 @@
 //! steps. Prints the steps, fallbacks, QP solves and solver iterations, so
 //! an instruction count can be divided per step and per iteration.
 //!
-//! `cargo run --release -p cuegen-mpc --example step_profile -- PRESET STEPS [legs=on|off] [blocking=B] [tol=T] [scenario=S] [solver=clarabel|riccati]`
+//! `cargo run --release -p cuegen-mpc --example step_profile -- PRESET STEPS [legs=on|off] [blocking=B] [tol=T] [scenario=S] [solver=clarabel|riccati] [objective=physical|perceived]`
 //!
 //! for example `valgrind --tool=callgrind --toggle-collect='*Mpc*step*'
 //! target/release/examples/step_profile sapphire-space 100`.
@@ -29,6 +29,7 @@ fn main() {
             "blocking" => settings.blocking(value.parse::<Blocking>().expect("a blocking")),
             "tol" => settings.solver_tolerance(value.parse().expect("a tolerance")),
             "solver" => settings.solver(value.parse().expect("clarabel or riccati")),
+            "objective" => settings.objective(value.parse().expect("physical or perceived")),
             "scenario" => {
                 scenario = value.parse().expect("a scenario");
                 settings

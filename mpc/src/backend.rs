@@ -87,17 +87,19 @@ impl Backend {
         }
     }
 
-    /// Advances the vestibular states (perceived objective, Clarabel only).
+    /// Advances the vestibular states of the perceived objective.
     pub fn advance_perception(&mut self, y: &[f64; 6], r: &[f64; 6], again: bool) {
-        if let Backend::Clarabel(p) = self {
-            p.advance_perception(y, r, again);
+        match self {
+            Backend::Clarabel(p) => p.advance_perception(y, r, again),
+            Backend::Riccati(p) => p.advance_perception(y, r, again),
         }
     }
 
     /// Resets the vestibular states.
     pub fn reset_perception(&mut self) {
-        if let Backend::Clarabel(p) = self {
-            p.reset_perception();
+        match self {
+            Backend::Clarabel(p) => p.reset_perception(),
+            Backend::Riccati(p) => p.reset_perception(),
         }
     }
 

@@ -31,7 +31,7 @@ use crate::vestibular::{input_offset, Discrete};
 use qp::Triplets;
 
 /// Channels: the three otoliths, then the three canals.
-const CHANNELS: usize = 6;
+pub(crate) const CHANNELS: usize = 6;
 
 /// Vestibular states per node.
 pub(crate) const STATES: usize = 15;
@@ -40,7 +40,7 @@ pub(crate) const STATES: usize = 15;
 pub(crate) const NODE_VARIABLES: usize = STATES + CHANNELS;
 
 /// First state of each channel within a node's states.
-const OFFSET: [usize; CHANNELS + 1] = [0, 2, 4, 6, 9, 12, 15];
+pub(crate) const OFFSET: [usize; CHANNELS + 1] = [0, 2, 4, 6, 9, 12, 15];
 
 /// Bound of the open side of a false-cue band (m/s² or rad/s): far beyond
 /// any cue, and finite, as every bound of the QP.
@@ -178,45 +178,83 @@ impl PerceivedRows {
         }
     }
 
-    /// Writes the stage-0 offsets (from the driver's state now), the
-    /// perceived references of the window `refs` (stage references, from
-    /// the vehicle's state now) into `lin`, and the bands into `b`.
-    pub fn set(&self, vars: &dyn Variables, refs: &[[f64; 6]], b: &mut [f64], lin: &mut [f64]) {
+    /// Walks the window `refs` (stage references): for every stage `k`
+    /// and channel `c`, `each(k, c, p̄, (lo, hi))` with `p̄` the perceived
+    /// reference of node `k+1` (the vehicle's state now propagated through
+    /// the references) and `(lo, hi)` its false-cue band.
+    pub fn targets(&self, refs: &[[f64; 6]], mut each: impl FnMut(usize, usize, f64, (f64, f64))) {
         let mut vehicle = self.vehicle;
         for (k, (stage, r)) in self.stages.iter().zip(refs).enumerate() {
-            let h = self.durations[k];
             for (c, d) in stage.iter().enumerate() {
-                let g = input_offset(c, self.gravity);
                 let range = OFFSET[c]..OFFSET[c + 1];
-                // The equations' data: `Ad v_0 − Bd g` at stage 0 (`v_0`
-                // the driver's state now), `−Bd g` after it.
-                let row = self.first_row + k * STATES + OFFSET[c];
-                let offset = &mut b[row..row + d.n];
-                if k == 0 {
-                    offset.copy_from_slice(&self.sim[range.clone()]);
-                } else {
-                    offset.fill(0.0);
-                }
-                d.propagate(offset, -g);
-                d.propagate(&mut vehicle[range.clone()], r[c] - g);
+                d.propagate(&mut vehicle[range.clone()], r[c] - self.input_offset(c));
                 let p = d.output(&vehicle[range]);
-                for (j, &cj) in d.c.iter().enumerate() {
-                    lin[vars.vestibular(k + 1, OFFSET[c] + j)] =
-                        -2.0 * h * self.weights[c] * p * cj;
-                }
                 let t = self.thresholds[c];
-                let (lo, hi) = if p > t {
+                let band = if p > t {
                     (-t, FAR)
                 } else if p < -t {
                     (-FAR, t)
                 } else {
                     (-t, t)
                 };
-                let row = self.band_row + 3 * (k * CHANNELS + c);
-                b[row] = hi;
-                b[row + 1] = -lo;
+                each(k, c, p, band);
             }
         }
+    }
+
+    /// Writes the stage-0 offsets (from the driver's state now), the
+    /// perceived references of the window `refs` (stage references, from
+    /// the vehicle's state now) into `lin`, and the bands into `b`.
+    pub fn set(&self, vars: &dyn Variables, refs: &[[f64; 6]], b: &mut [f64], lin: &mut [f64]) {
+        for (k, stage) in self.stages.iter().enumerate() {
+            for (c, d) in stage.iter().enumerate() {
+                // The equations' data: `Ad v_0 − Bd g` at stage 0 (`v_0`
+                // the driver's state now), `−Bd g` after it.
+                let row = self.first_row + k * STATES + OFFSET[c];
+                let offset = &mut b[row..row + d.n];
+                if k == 0 {
+                    offset.copy_from_slice(&self.sim[OFFSET[c]..OFFSET[c + 1]]);
+                } else {
+                    offset.fill(0.0);
+                }
+                d.propagate(offset, -self.input_offset(c));
+            }
+        }
+        self.targets(refs, |k, c, p, (lo, hi)| {
+            let w = -2.0 * self.durations[k] * self.weights[c] * p;
+            for (j, &cj) in self.stages[k][c].c.iter().enumerate() {
+                lin[vars.vestibular(k + 1, OFFSET[c] + j)] = w * cj;
+            }
+            let row = self.band_row + 3 * (k * CHANNELS + c);
+            b[row] = hi;
+            b[row + 1] = -lo;
+        });
+    }
+
+    /// The discretisation of channel `c` over stage `k`.
+    pub fn stage(&self, k: usize, c: usize) -> &Discrete {
+        &self.stages[k][c]
+    }
+
+    /// The tracking weight of channel `c` per s.
+    pub fn weight(&self, c: usize) -> f64 {
+        self.weights[c]
+    }
+
+    /// The penalty of channel `c`'s false-cue slack over stage `k`.
+    pub fn penalty(&self, k: usize, c: usize) -> f64 {
+        self.durations[k] * FALSE_CUE_PENALTY[c / 3]
+    }
+
+    /// What channel `c`'s model subtracts from its input (gravity on the
+    /// z otolith).
+    pub fn input_offset(&self, c: usize) -> f64 {
+        input_offset(c, self.gravity)
+    }
+
+    /// The driver's vestibular states now.
+    pub fn driver(&self) -> &[f64; STATES] {
+        &self.sim
     }
 
     /// Advances the driver's state with the output `y` applied over one

@@ -76,7 +76,7 @@ pub enum Solver {
     #[default]
     Clarabel,
     /// The Riccati interior-point solver of `cuegen-qp` on the QP in stage
-    /// form (physical objective only, so far).
+    /// form.
     Riccati,
 }
 
@@ -631,13 +631,6 @@ impl SettingsBuilder {
                 field: "objective",
                 value: 1.0,
                 reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
-            });
-        }
-        if s.objective == CueObjective::Perceived && s.solver == Solver::Riccati {
-            return Err(Error::InvalidSetting {
-                field: "solver",
-                value: 1.0,
-                reason: "the Riccati solver does not take the perceived objective yet: use solver clarabel",
             });
         }
         if s.deadline == Some(Duration::ZERO) {

@@ -27,8 +27,10 @@ use crate::error::Error;
 use crate::grid::TimeGrid;
 use crate::leg_rows::{LegBounds, LegLinearisation, LEGS};
 use crate::objective::{Objective, ROTATION_AXES, STATE_SLACK_PENALTY};
+use crate::perceived_rows::{PerceivedRows, CHANNELS, OFFSET, STATES};
 use crate::plan::Trajectory;
 use crate::safety::Envelope;
+use crate::settings::CueObjective;
 use crate::settings::Settings;
 use crate::state::{State, MAX_DOF};
 
@@ -65,9 +67,33 @@ pub(crate) struct StageProblem {
     rotation_limit: f64,
     terminal: Vec<Option<[QuadId; 2]>>,
     legs: Option<LegState>,
+    perceived: Option<Vestibular>,
     deadline: Option<Instant>,
     last_times: (Duration, Duration),
     scratch: Vec<(usize, f64)>,
+}
+
+/// What an entry of a vestibular state's dynamics row holds.
+#[derive(Clone, Copy)]
+enum VestibularEntry {
+    /// `Ad[s][j]` of channel `c`.
+    State { c: usize, s: usize, j: usize },
+    /// `Bd[s]` of channel `c` times the Jacobian entry `e` of its output.
+    Output { c: usize, s: usize, e: usize },
+}
+
+/// The perceived objective in stage form: the driver's vestibular states
+/// `v` as the last part of `x̃`, `v_{k+1} = Ad v_k + Bd (y_k − g)` in the
+/// dynamics with `y_k` substituted, the tracking cost and the false-cue
+/// bands on the states of node `k+1` in stage `k+1`.
+struct Vestibular {
+    rows: PerceivedRows,
+    /// The vestibular entries of every stage's `F` (the same in every
+    /// stage), from position `first` on.
+    entries: Vec<VestibularEntry>,
+    first: usize,
+    /// The false-cue band of node `k+1` and channel `c`, at `6k + c`.
+    bands: Vec<RowId>,
 }
 
 /// The leg rows and their linearisation.
@@ -97,7 +123,10 @@ impl StageProblem {
         let m = grid.intervals();
         let (u, q, qd) = (|i| i, |i| n + i, |i| 2 * n + i);
         let up = |i| 3 * n + i;
-        let mut b = Builder::new(m, 3 * n, n);
+        let vest = |s| 4 * n + s;
+        let perceived = settings.objective() == CueObjective::Perceived;
+        let nx = 3 * n + if perceived { STATES } else { 0 };
+        let mut b = Builder::new(m, nx, n);
         for k in 0..m {
             for i in 0..n {
                 for (r, c) in [
@@ -116,13 +145,57 @@ impl StageProblem {
         let output_pattern = |row: usize| -> Vec<usize> {
             (0..jac_rows.len())
                 .filter(|&e| jac_rows[e] == row)
-                .map(|e| match jac_cols[e] / n {
-                    0 => q(jac_cols[e] % n),
-                    1 => qd(jac_cols[e] % n),
-                    _ => u(jac_cols[e] % n),
-                })
+                .map(|e| output_pattern_col(jac_cols[e], n))
                 .collect()
         };
+        let perceived = perceived.then(|| {
+            let rows = PerceivedRows::new(
+                settings.perception(),
+                settings.weights(),
+                grid,
+                settings.dt(),
+            );
+            let mut entries = Vec::new();
+            for c in 0..CHANNELS {
+                let order = rows.stage(0, c).n;
+                for s in 0..order {
+                    entries.extend((0..order).map(|j| VestibularEntry::State { c, s, j }));
+                    entries.extend(
+                        (0..jac_rows.len())
+                            .filter(|&e| jac_rows[e] == c)
+                            .map(|e| VestibularEntry::Output { c, s, e }),
+                    );
+                }
+            }
+            let first = 6 * n;
+            for k in 0..m {
+                for &entry in &entries {
+                    let (row, col) = match entry {
+                        VestibularEntry::State { c, s, j } => (OFFSET[c] + s, vest(OFFSET[c] + j)),
+                        VestibularEntry::Output { c, s, e } => {
+                            (OFFSET[c] + s, output_pattern_col(jac_cols[e], n))
+                        }
+                    };
+                    let pos = b.dynamics_entry(k, 3 * n + row, col);
+                    debug_assert!(pos >= first);
+                }
+            }
+            let mut bands = Vec::with_capacity(CHANNELS * m);
+            for k in 0..m {
+                for (c, &start) in OFFSET[..CHANNELS].iter().enumerate() {
+                    let tau = b.slack(k + 1, rows.penalty(k, c));
+                    let pattern: Vec<usize> =
+                        (0..rows.stage(k, c).n).map(|j| vest(start + j)).collect();
+                    bands.push(b.row(k + 1, &pattern, Some((tau, 1.0))));
+                }
+            }
+            Vestibular {
+                rows,
+                entries,
+                first,
+                bands,
+            }
+        });
         let mut input_rows = Vec::new();
         let mut rotation = Vec::new();
         let mut state_rows = Vec::new();
@@ -233,6 +306,7 @@ impl StageProblem {
             rotation_limit: objective.rotation.map_or(0.0, |(limit, _)| limit),
             terminal,
             legs,
+            perceived,
             deadline: None,
             last_times: Default::default(),
             scratch: Vec::with_capacity(8 * MAX_DOF * 6),
@@ -267,6 +341,12 @@ impl StageProblem {
             a[0] = 1.0 / sqd;
             (*lo, *hi) = (b.qd.0 / sqd, b.qd.1 / sqd);
         }
+        if let Some(v) = &self.perceived {
+            for (i, &id) in v.bands.iter().enumerate() {
+                let (a, _, _) = self.qp.row_mut(id);
+                a.copy_from_slice(&v.rows.stage(i / CHANNELS, i % CHANNELS).c);
+            }
+        }
         // `(q̇/√(2a s_q))² ≤ (hi − q)/s_q + ξ` and `(q̇/√(2a s_q))² ≤ (q − lo)/s_q + ξ`.
         for (i, quads) in self.terminal.iter().enumerate() {
             let Some([up, down]) = quads else { continue };
@@ -281,6 +361,62 @@ impl StageProblem {
                 quad.d[0] = sign / sq;
                 *quad.e = edge / sq;
             }
+        }
+    }
+
+    /// Writes the perceived objective's dynamics, offsets, costs and bands
+    /// from the stored linearisation, and the driver's states into `x̃_0`.
+    fn write_vestibular(&mut self) {
+        let Some(v) = &self.perceived else { return };
+        let n = self.n;
+        let nnz = self.jac_rows.len();
+        self.qp.x0_mut()[3 * n..].copy_from_slice(v.rows.driver());
+        for k in 0..self.durations.len() {
+            let (f, b) = self.qp.dynamics_mut(k);
+            for (slot, entry) in f[v.first..].iter_mut().zip(&v.entries) {
+                *slot = match *entry {
+                    VestibularEntry::State { c, s, j } => {
+                        let d = v.rows.stage(k, c);
+                        d.ad[s * d.n + j]
+                    }
+                    VestibularEntry::Output { c, s, e } => {
+                        v.rows.stage(k, c).bd[s] * self.jac[k * nnz + e]
+                    }
+                };
+            }
+            for c in 0..CHANNELS {
+                let d = v.rows.stage(k, c);
+                let y = self.offsets[k][c] - v.rows.input_offset(c);
+                for (slot, bd) in b[3 * n + OFFSET[c]..].iter_mut().zip(&d.bd) {
+                    *slot = bd * y;
+                }
+            }
+        }
+        let (qp, durations) = (&mut self.qp, &self.durations);
+        v.rows.targets(&self.refs, |k, c, p, (lo, hi)| {
+            let d = v.rows.stage(k, c);
+            let mut a = [(0, 0.0); 3];
+            for (j, (slot, &cj)) in a.iter_mut().zip(&d.c).enumerate() {
+                *slot = (4 * n + OFFSET[c] + j, cj);
+            }
+            qp.add_square(k + 1, &a[..d.n], -p, durations[k] * v.rows.weight(c));
+            let (_, l, h) = qp.row_mut(v.bands[CHANNELS * k + c]);
+            (*l, *h) = (lo, hi);
+        });
+    }
+
+    /// With the perceived objective, advances the driver's vestibular
+    /// states (see [`PerceivedRows::advance`]).
+    pub fn advance_perception(&mut self, y: &[f64; 6], r: &[f64; 6], again: bool) {
+        if let Some(v) = &mut self.perceived {
+            v.rows.advance(y, r, again);
+        }
+    }
+
+    /// With the perceived objective, both vestibular states back to rest.
+    pub fn reset_perception(&mut self) {
+        if let Some(v) = &mut self.perceived {
+            v.rows.reset();
         }
     }
 
@@ -523,6 +659,7 @@ impl StageProblem {
     pub fn solve(&mut self) -> (Outcome, u32) {
         let start = Instant::now();
         self.write_cost();
+        self.write_vestibular();
         let solve_start = Instant::now();
         let outcome = self.solver.solve(&self.qp, self.deadline);
         self.last_times = (solve_start - start, solve_start.elapsed());
@@ -539,5 +676,15 @@ impl StageProblem {
         for k in 0..self.durations.len() {
             traj.qdd_mut(k).copy_from_slice(self.solver.input(k));
         }
+    }
+}
+
+/// Where the Jacobian's column `col` (of `(q, q̇, q̈)`) is in a stage's `z`
+/// (`(u, q, q̇, u_prev, …)`).
+fn output_pattern_col(col: usize, n: usize) -> usize {
+    match col / n {
+        0 => n + col % n,
+        1 => 2 * n + col % n,
+        _ => col % n,
     }
 }

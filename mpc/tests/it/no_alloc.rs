@@ -184,8 +184,8 @@ fn step_with_leg_rows_allocates_only_inside_clarabel() {
 }
 
 /// With the Riccati solver a step allocates nothing at all, legs
-/// included, in RTI and SQP (from the first step: everything is set up in
-/// `Mpc::new`).
+/// included, in RTI and SQP and with the perceived objective (from the
+/// first step: everything is set up in `Mpc::new`).
 #[test]
 fn riccati_step_with_leg_rows_allocates_nothing() {
     let chain = mpc::presets::chain(
@@ -195,9 +195,14 @@ fn riccati_step_with_leg_rows_allocates_nothing() {
     let window: Vec<[f64; 6]> = (0..60)
         .map(|k| [3.0, 3.0 * (0.2 * k as f64).sin(), G, 0.3, 0.0, 0.3])
         .collect();
-    for mode in [Mode::Rti, Mode::Sqp] {
+    for (mode, objective) in [
+        (Mode::Rti, CueObjective::Physical),
+        (Mode::Sqp, CueObjective::Physical),
+        (Mode::Rti, CueObjective::Perceived),
+    ] {
         let settings = Settings::builder()
             .mode(mode)
+            .objective(objective)
             .solver(mpc::Solver::Riccati)
             .build()
             .unwrap();
@@ -205,8 +210,12 @@ fn riccati_step_with_leg_rows_allocates_nothing() {
         let mut state = State::neutral(6).unwrap();
         for k in 0..15 {
             let (count, cmd) = allocations(|| mpc.step(&state, &window[k..]));
-            assert_eq!(cmd.status(), Status::Solved, "{mode:?} step {k}");
-            assert_eq!(count, 0, "{mode:?} step {k}");
+            assert_eq!(
+                cmd.status(),
+                Status::Solved,
+                "{mode:?} {objective:?} step {k}"
+            );
+            assert_eq!(count, 0, "{mode:?} {objective:?} step {k}");
             state = advance(&state, cmd.qdd(), 0.05);
         }
     }

@@ -3,17 +3,27 @@
 //! on the presets (hexapod without legs, Sapphire Space with leg rows).
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{Scenario, Settings, Solver, State};
-
-fn settings(solver: Solver) -> Settings {
-    Settings::builder().solver(solver).build().unwrap()
-}
+use mpc::{CueObjective, Scenario, Settings, Solver, State};
 
 /// From neutral and from a moving state, the first command of both
-/// solvers agrees to 1e-4 of each DoF's acceleration range.
+/// solvers agrees to 1e-4 of each DoF's acceleration range, with the
+/// physical and the perceived objective.
 #[test]
 fn first_commands_agree() {
-    for preset in [Preset::Hexapod, Preset::SapphireSpace, Preset::MoogClass] {
+    for (preset, objective) in [
+        (Preset::Hexapod, CueObjective::Physical),
+        (Preset::SapphireSpace, CueObjective::Physical),
+        (Preset::MoogClass, CueObjective::Physical),
+        (Preset::Hexapod, CueObjective::Perceived),
+        (Preset::SapphireSpace, CueObjective::Perceived),
+    ] {
+        let settings = |solver| {
+            Settings::builder()
+                .solver(solver)
+                .objective(objective)
+                .build()
+                .unwrap()
+        };
         let chain = mpc::presets::chain(preset, Variant::Exact);
         let n = chain.dof();
         let reference = Scenario::Braking.reference(0.05).unwrap();
@@ -28,46 +38,89 @@ fn first_commands_agree() {
             let mut a = mpc::Mpc::new(chain, settings(Solver::Clarabel)).unwrap();
             let mut b = mpc::Mpc::new(chain, settings(Solver::Riccati)).unwrap();
             let (ca, cb) = (a.step(&state, &window), b.step(&state, &window));
-            assert_eq!(ca.status(), cb.status(), "{preset}");
+            assert_eq!(ca.status(), cb.status(), "{preset} {objective:?}");
             for i in 0..n {
                 let range = limits.qdd_max[i] - limits.qdd_min[i];
                 let d = (ca.qdd()[i] - cb.qdd()[i]).abs();
-                assert!(d <= 1e-4 * range, "{preset} DoF {i}: {d:e} of {range}");
+                assert!(
+                    d <= 1e-4 * range,
+                    "{preset} {objective:?} DoF {i}: {d:e} of {range}"
+                );
             }
         }
     }
 }
 
-/// Closed loop at 20 Hz (the hexapod braking, Sapphire Space with leg
-/// rows in the corner): no fallback
-/// and no violation with either solver, and the Riccati run's f RMSE (the
-/// three axes' RMSE combined) within 1 % of Clarabel's.
+/// A closed-loop case: preset, scenario, objective and the solver
+/// tolerance both solvers run at.
+struct Case {
+    preset: Preset,
+    scenario: Scenario,
+    objective: CueObjective,
+    tolerance: Option<f64>,
+}
+
+/// Closed loop at 20 Hz: no fallback and no violation with either solver,
+/// and the Riccati run's f RMSE (the three axes' RMSE combined) within 1 %
+/// of Clarabel's: the hexapod braking, Sapphire Space with leg rows in the
+/// corner. With the perceived objective both solve to 1e-8, where their
+/// closed loops agree (at the default tolerance Clarabel's stops 2 % off
+/// the tight solution on the urban drive, the Riccati solver's within
+/// 0.2 %), and the perceived RMSE of every channel agrees to 1e-3.
 #[test]
 fn closed_loop_matches_clarabel() {
-    for (preset, scenario) in [
-        (Preset::Hexapod, Scenario::Braking),
-        (Preset::SapphireSpace, Scenario::Corner),
+    let physical = |preset, scenario| Case {
+        preset,
+        scenario,
+        objective: CueObjective::Physical,
+        tolerance: None,
+    };
+    for case in [
+        physical(Preset::Hexapod, Scenario::Braking),
+        physical(Preset::SapphireSpace, Scenario::Corner),
+        Case {
+            preset: Preset::SapphireSpace,
+            scenario: Scenario::Braking,
+            objective: CueObjective::Perceived,
+            tolerance: Some(1e-8),
+        },
     ] {
-        {
-            let chain = mpc::presets::chain(preset, Variant::Exact);
-            let run = |solver| {
-                let s = settings(solver);
-                let reference = scenario.reference(s.dt()).unwrap();
-                let mut controller = mpc::Mpc::new(chain, s).unwrap();
-                let initial = State::neutral(chain.dof()).unwrap();
-                mpc::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
-            };
-            let (c, r) = (run(Solver::Clarabel), run(Solver::Riccati));
-            for m in [&c, &r] {
-                assert_eq!(m.fallbacks, 0, "{preset} {scenario}");
-                assert_eq!(m.limit_violations, 0, "{preset} {scenario}");
+        let Case {
+            preset,
+            scenario,
+            objective,
+            tolerance,
+        } = case;
+        let chain = mpc::presets::chain(preset, Variant::Exact);
+        let run = |solver| {
+            let mut s = Settings::builder().solver(solver).objective(objective);
+            if let Some(tol) = tolerance {
+                s = s.solver_tolerance(tol);
             }
-            let f_rmse = |m: &mpc::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
-            let (fc, fr) = (f_rmse(&c), f_rmse(&r));
-            assert!(
-                (fr - fc).abs() <= 0.01 * fc,
-                "{preset} {scenario}: {fr} vs {fc}"
-            );
+            let s = s.build().unwrap();
+            let reference = scenario.reference(s.dt()).unwrap();
+            let mut controller = mpc::Mpc::new(chain, s).unwrap();
+            let initial = State::neutral(chain.dof()).unwrap();
+            mpc::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
+        };
+        let (c, r) = (run(Solver::Clarabel), run(Solver::Riccati));
+        for m in [&c, &r] {
+            assert_eq!(m.fallbacks, 0, "{preset} {scenario} {objective:?}");
+            assert_eq!(m.limit_violations, 0, "{preset} {scenario} {objective:?}");
+        }
+        let f_rmse = |m: &mpc::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
+        let (fc, fr) = (f_rmse(&c), f_rmse(&r));
+        assert!(
+            (fr - fc).abs() <= 0.01 * fc,
+            "{preset} {scenario} {objective:?}: {fr} vs {fc}"
+        );
+        if objective == CueObjective::Perceived {
+            for (ch, (pc, pr)) in c.perceived.rmse.iter().zip(&r.perceived.rmse).enumerate() {
+                assert!(
+                    (pc - pr).abs() <= 1e-3 * pc.max(1e-3),
+                    "{preset} {scenario} channel {ch}: {pr} vs {pc}"
+                );
+            }
         }
     }
 }
