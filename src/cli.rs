@@ -195,7 +195,7 @@ pub struct BenchArgs {
     pub leg_rows: Vec<bool>,
     /// The QP solver of the MPC rows; repeatable: `--solver clarabel
     /// --solver riccati` times each case with both, side by side.
-    /// Default: clarabel.
+    /// Default: riccati.
     #[arg(long, value_parser = PossibleValuesParser::new(
         <mpc::Solver as strum::VariantNames>::VARIANTS,
     )
@@ -327,7 +327,7 @@ pub struct ControllerArgs {
     /// in steps like 1,1,2,4.
     #[arg(long)]
     pub blocking: Option<mpc::Blocking>,
-    /// Clarabel tolerance (default: the MPC default).
+    /// The QP solver's tolerance (default: the MPC default).
     #[arg(long)]
     pub solver_tolerance: Option<f64>,
     /// A cost weight (repeatable), NAME=V or NAME=X,Y,Z for the per-axis
@@ -352,8 +352,8 @@ pub struct ControllerArgs {
     )
     .map(|v| v.parse::<mpc::CueObjective>().expect("a listed objective")))]
     pub objective: Option<mpc::CueObjective>,
-    /// The QP solver: clarabel (the default, the reference) or riccati
-    /// (the structured interior-point solver; physical objective).
+    /// The QP solver: riccati (the default, the structured interior-point
+    /// solver) or clarabel (the reference).
     #[arg(long, value_parser = PossibleValuesParser::new(
         <mpc::Solver as strum::VariantNames>::VARIANTS,
     )

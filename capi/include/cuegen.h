@@ -226,8 +226,8 @@ double cuegen_mpc_dt(const cuegen_mpc *mpc);
 // omega_z` per row at `dt`, row 0 now) into `*out`. A NaN or infinite
 // reference entry returns `CUEGEN_ERROR_NON_FINITE` with the MPC's safe
 // fallback command in `*out` (apply it); on any other error `*out` is
-// untouched. Allocates nothing after `cuegen_mpc_new` (Clarabel's solver
-// allocates once inside each solve; docs/RESULTS.md).
+// untouched. Allocates nothing after `cuegen_mpc_new` (with `solver =
+// "clarabel"`, Clarabel allocates once inside each solve).
 //
 // # Safety
 // `mpc` is NULL or a live handle; `q`, `qd` are NULL or valid for `dof`

@@ -4,13 +4,13 @@
 //! steps. Prints the steps, fallbacks, QP solves and solver iterations, so
 //! an instruction count can be divided per step and per iteration.
 //!
-//! `cargo run --release -p cuegen-mpc --example step_profile -- PRESET STEPS [legs=on|off] [blocking=B] [tol=T] [scenario=S] [solver=clarabel|riccati] [objective=physical|perceived]`
+//! `cargo run --release -p cuegen-mpc --example step_profile -- PRESET STEPS [legs=on|off] [blocking=B] [tol=T] [scenario=S] [solver=clarabel|riccati] [objective=physical|perceived] [mode=rti|sqp|lti|mrp]`
 //!
 //! for example `valgrind --tool=callgrind --toggle-collect='*Mpc*step*'
 //! target/release/examples/step_profile sapphire-space 100`.
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, simulate, Blocking, Mpc, Scenario, Settings, State};
+use mpc::{presets, simulate, Blocking, Mode, Mpc, Scenario, Settings, State};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -20,7 +20,10 @@ fn main() {
         .parse()
         .expect("a preset name");
     let steps: usize = args.get(2).map_or(100, |s| s.parse().expect("steps"));
-    let mut settings = Settings::builder().dt(0.01).horizon(200);
+    let dt: f64 = std::env::var("DT").map_or(0.01, |s| s.parse().expect("DT"));
+    let mut settings = Settings::builder()
+        .dt(dt)
+        .horizon((2.0 / dt).round() as usize);
     let mut scenario = Scenario::Urban;
     for option in args.iter().skip(3) {
         let (key, value) = option.split_once('=').expect("options are KEY=VALUE");
@@ -29,6 +32,13 @@ fn main() {
             "blocking" => settings.blocking(value.parse::<Blocking>().expect("a blocking")),
             "tol" => settings.solver_tolerance(value.parse().expect("a tolerance")),
             "solver" => settings.solver(value.parse().expect("clarabel or riccati")),
+            "mode" => settings.mode(match value {
+                "rti" => Mode::Rti,
+                "sqp" => Mode::Sqp,
+                "lti" => Mode::Lti,
+                "mrp" => Mode::Mrp,
+                _ => panic!("mode is rti, sqp, lti or mrp"),
+            }),
             "objective" => settings.objective(value.parse().expect("physical or perceived")),
             "scenario" => {
                 scenario = value.parse().expect("a scenario");

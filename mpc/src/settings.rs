@@ -73,10 +73,11 @@ pub enum CueObjective {
 #[non_exhaustive]
 pub enum Solver {
     /// Clarabel on the sparse QP: the reference.
-    #[default]
     Clarabel,
     /// The Riccati interior-point solver of `cuegen-qp` on the QP in stage
-    /// form.
+    /// form: the default, 5–20× faster than Clarabel on the presets
+    /// (docs/RESULTS.md, "The Riccati solver").
+    #[default]
     Riccati,
 }
 
@@ -403,11 +404,11 @@ impl Settings {
     pub fn sqp_tolerance(&self) -> f64 {
         self.sqp_tolerance
     }
-    /// Clarabel iteration limit per QP.
+    /// The QP solver's iteration limit per QP.
     pub fn solver_max_iterations(&self) -> u32 {
         self.solver_max_iterations
     }
-    /// Clarabel gap and feasibility tolerance, absolute and relative.
+    /// The QP solver's gap and feasibility tolerance, absolute and relative.
     pub fn solver_tolerance(&self) -> f64 {
         self.solver_tolerance
     }
@@ -429,7 +430,7 @@ impl Settings {
         self.objective
     }
 
-    /// The QP solver. Default [`Solver::Clarabel`].
+    /// The QP solver. Default [`Solver::Riccati`].
     pub fn solver(&self) -> Solver {
         self.solver
     }
@@ -466,7 +467,7 @@ impl Default for SettingsBuilder {
                 deadline: None,
                 leg_rows: true,
                 objective: CueObjective::Physical,
-                solver: Solver::Clarabel,
+                solver: Solver::default(),
                 perception: Perception::default(),
             },
         }
@@ -526,17 +527,18 @@ impl SettingsBuilder {
         self.inner.sqp_tolerance = tol;
         self
     }
-    /// Clarabel iteration limit, `≥ 1`. Default `100`.
+    /// The QP solver's iteration limit, `≥ 1`. Default `100`.
     pub fn solver_max_iterations(mut self, n: u32) -> Self {
         self.inner.solver_max_iterations = n;
         self
     }
-    /// Clarabel tolerance, `(0, 1e-2]`. Default `1e-7`.
+    /// The QP solver's tolerance, `(0, 1e-2]`. Default `1e-7`.
     pub fn solver_tolerance(mut self, tol: f64) -> Self {
         self.inner.solver_tolerance = tol;
         self
     }
-    /// Clarabel's iterative refinement of KKT solves. Default `false`: on
+    /// Clarabel's iterative refinement of KKT solves (Clarabel only; the
+    /// Riccati solver has none). Default `false`: on
     /// the MPC's QPs it costs a third of the solve time without changing
     /// the solution (Clarabel's termination test still uses the true
     /// residuals, and every command passes the exact safety check).
@@ -560,8 +562,8 @@ impl SettingsBuilder {
         self.inner.leg_rows = on;
         self
     }
-    /// The QP solver. Default [`Solver::Clarabel`]; [`Solver::Riccati`]
-    /// takes the physical objective only.
+    /// The QP solver. Default [`Solver::Riccati`]; [`Solver::Clarabel`]
+    /// is the reference.
     pub fn solver(mut self, solver: Solver) -> Self {
         self.inner.solver = solver;
         self

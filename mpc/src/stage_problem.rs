@@ -232,7 +232,7 @@ impl StageProblem {
                 }
             }
         }
-        let legs = legs.map(|legs| {
+        let leg_state = legs.map(|legs| {
             let lin = LegLinearisation::new(legs);
             let leg_pattern = |j: usize, at: &dyn Fn(usize) -> usize| -> Vec<usize> {
                 (0..lin.jac_rows.len())
@@ -305,7 +305,7 @@ impl StageProblem {
             rotation,
             rotation_limit: objective.rotation.map_or(0.0, |(limit, _)| limit),
             terminal,
-            legs,
+            legs: leg_state,
             perceived,
             deadline: None,
             last_times: Default::default(),
@@ -315,6 +315,11 @@ impl StageProblem {
         let rest = Trajectory::new(n, m);
         for k in 0..m {
             problem.set_stage(k, y0, jac, &rest);
+        }
+        // The leg rows at rest until `set_legs` says otherwise (for good
+        // in LTI, which never relinearises).
+        if let Some(legs) = legs {
+            problem.set_legs(legs, &rest);
         }
         Ok(problem)
     }

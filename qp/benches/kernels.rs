@@ -8,7 +8,7 @@
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
-use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
 use faer::{Accum, MatMut, MatRef, Par};
 use qp::dense;
@@ -72,10 +72,12 @@ fn kernels(c: &mut Criterion) {
                 for (j, col) in p.chunks_exact_mut(nx).enumerate() {
                     col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
                 }
-                dense::subtract_gram(&rows, nx, &mut p);
+                dense::subtract_gram_upper(&rows, nx, &mut p);
                 black_box(&p);
             })
         });
+        // faer's triangular product on the upper triangle, mirrored as
+        // the loops do.
         group.bench_function(BenchmarkId::new("cost_to_go", "faer"), |b| {
             b.iter(|| {
                 for (j, col) in p.chunks_exact_mut(nx).enumerate() {
@@ -83,7 +85,22 @@ fn kernels(c: &mut Criterion) {
                 }
                 let m = MatRef::from_column_major_slice(&cols, nu, nx);
                 let dst = MatMut::from_column_major_slice_mut(&mut p, nx, nx);
-                matmul(dst, Accum::Add, m.transpose(), m, -1.0, Par::Seq);
+                triangular::matmul(
+                    dst,
+                    BlockStructure::TriangularUpper,
+                    Accum::Add,
+                    m.transpose(),
+                    BlockStructure::Rectangular,
+                    m,
+                    BlockStructure::Rectangular,
+                    -1.0,
+                    Par::Seq,
+                );
+                for j in 0..nx {
+                    for i in j + 1..nx {
+                        p[j * nx + i] = p[i * nx + j];
+                    }
+                }
                 black_box(&p);
             })
         });

@@ -91,12 +91,18 @@ pub fn solve_lower_rows(l: &[f64], n: usize, m: &mut [f64], cols: usize) {
     }
 }
 
-/// `P ← P − MᵀM` for `M` stored by rows (of length `cols`) and `P`
-/// (`cols × cols`, column-major), column by column.
-pub fn subtract_gram(m: &[f64], cols: usize, p: &mut [f64]) {
+/// `P ← P − MᵀM` on the upper triangle of `P` (`cols × cols`, column
+/// `j` at `j·cols`, rows `0..=j` read), for `M` by rows of length
+/// `cols`; then the lower triangle mirrored from it, so that `P` is whole.
+pub fn subtract_gram_upper(m: &[f64], cols: usize, p: &mut [f64]) {
     for (j, col) in p.chunks_exact_mut(cols).enumerate() {
         for row in m.chunks_exact(cols) {
-            axpy(-row[j], row, col);
+            axpy(-row[j], &row[..=j], &mut col[..=j]);
+        }
+    }
+    for j in 0..cols {
+        for i in j + 1..cols {
+            p[j * cols + i] = p[i * cols + j];
         }
     }
 }

@@ -867,9 +867,11 @@ impl RiccatiSolver {
                 }
             }
             // `H̃ = H̄ + Fᵀ (P F)`: row `c` of `H̃` gains `v` times row `r` of
-            // `PF`; `FᵀPF` is symmetric, so it goes into column `c`.
+            // `PF`; `FᵀPF` is symmetric, so it goes into column `c`, and
+            // only into its upper part (rows `≤ c`), which is all that the
+            // recursion reads of `H̃`.
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
-                let col = &mut h[c * nz..(c + 1) * nz];
+                let col = &mut h[c * nz..c * nz + c + 1];
                 for (hc, pf) in col.iter_mut().zip(self.pf.chunks_exact(nx)) {
                     *hc += v * pf[r];
                 }
@@ -878,8 +880,11 @@ impl RiccatiSolver {
             let diag = (0..nu).fold(0.0_f64, |m, i| m.max(h[i * nz + i].abs()));
             let mut factored = false;
             for shift in REGULARISATION {
+                // The lower triangle of `H̃_uu` from its upper one.
                 for j in 0..nu {
-                    l[j * nu..(j + 1) * nu].copy_from_slice(&h[j * nz..j * nz + nu]);
+                    for i in j..nu {
+                        l[j * nu + i] = h[i * nz + j];
+                    }
                 }
                 if dense::cholesky(l, nu, nu, shift * diag.max(1.0)) {
                     factored = true;
@@ -905,9 +910,10 @@ impl RiccatiSolver {
             dense::solve_lower_rows(l, nu, gain, nx);
             let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
             for (j, col) in p.chunks_exact_mut(nx).enumerate() {
-                col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
+                let from = (nu + j) * nz + nu;
+                col[..=j].copy_from_slice(&h[from..=from + j]);
             }
-            dense::subtract_gram(gain, nx, p);
+            dense::subtract_gram_upper(gain, nx, p);
         }
         true
     }

@@ -285,7 +285,7 @@ fn bench_mpc_rows_at_20_hz() {
             )
         })
         .collect();
-    let expected: Vec<(u64, &str)> = [20, 40, 80].map(|n| (n, "clarabel")).to_vec();
+    let expected: Vec<(u64, &str)> = [20, 40, 80].map(|n| (n, "riccati")).to_vec();
     assert_eq!(cases, expected);
     for r in rows {
         assert_eq!(r["chain"], "hexapod");
@@ -514,8 +514,9 @@ fn cue_leg_fields() {
     assert!(v.get("max_leg_use").is_none());
 }
 
-/// `cue --solver riccati` names the solver in the `"solver"` object and
-/// runs without a fallback; `[mpc] solver` is the default it overrides.
+/// `cue --solver clarabel` names the solver in the `"solver"` object and
+/// runs without a fallback; without the flag the solver is the default
+/// (riccati).
 #[test]
 fn cue_solver_flag() {
     let dir = std::env::temp_dir().join(format!("cuegen-cue-solver-{}", std::process::id()));
@@ -527,12 +528,12 @@ fn cue_solver_flag() {
         "--scenario",
         "braking",
         "--solver",
-        "riccati",
+        "clarabel",
         "--json",
         "--out",
         out,
     ]);
-    assert_eq!(v["solver"]["name"], "riccati");
+    assert_eq!(v["solver"]["name"], "clarabel");
     assert_eq!(v["fallbacks"], 0);
     assert_eq!(v["limit_violations"], 0);
     let v = json(&[
@@ -545,5 +546,5 @@ fn cue_solver_flag() {
         "--out",
         out,
     ]);
-    assert_eq!(v["solver"]["name"], "clarabel");
+    assert_eq!(v["solver"]["name"], "riccati");
 }

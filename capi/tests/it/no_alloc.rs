@@ -1,8 +1,9 @@
 //! `cuegen_chain_eval` allocates nothing; `cuegen_mpc_step` allocates
-//! nothing of its own after `cuegen_mpc_new`, on success and on every
-//! error path: a solved step makes exactly the one allocation Clarabel's
-//! `solve` makes (its timer map, `mpc/tests/it/no_alloc.rs`), a step that
-//! solves nothing makes none.
+//! nothing after `cuegen_mpc_new`, on success and on every error path,
+//! with the default (Riccati) solver; with `solver = "clarabel"` a solved
+//! step makes exactly the one allocation Clarabel's `solve` makes (its
+//! timer map, `mpc/tests/it/no_alloc.rs`), a step that solves nothing
+//! makes none.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -55,17 +56,30 @@ fn allocations<T>(f: impl FnOnce() -> T) -> (usize, T) {
 }
 
 #[test]
-fn eval_and_step_allocate_nothing_of_their_own() {
+fn eval_and_step_allocate_nothing() {
     assert_eq!(
         allocations(|| std::hint::black_box(vec![1u8; 8])).0,
         1,
         "the counter counts"
     );
+    // The default solver: nothing from the first step on.
+    eval_and_step(None, 0);
+    // Clarabel's one allocation per solve (after the first, which also
+    // grows its root timer map).
+    eval_and_step(Some("[mpc]\nsolver = \"clarabel\"\n"), 1);
+}
+
+/// Evaluates the chain and steps the MPC of settings `mpc_toml` in closed
+/// loop: `per_solve` allocations in every solved step after the first,
+/// none on the error paths.
+fn eval_and_step(mpc_toml: Option<&str>, per_solve: usize) {
     let name = CString::new("sapphire-space").unwrap();
+    let text = mpc_toml.map(|t| CString::new(t).unwrap());
     let (mut chain, mut mpc) = (null_mut(), null_mut());
     unsafe {
         assert_eq!(cuegen_chain_open(name.as_ptr(), &mut chain), 0);
-        assert_eq!(cuegen_mpc_new(chain, null(), &mut mpc), 0);
+        let text = text.as_ref().map_or(null(), |t| t.as_ptr());
+        assert_eq!(cuegen_mpc_new(chain, text, &mut mpc), 0);
     }
     let n = unsafe { cuegen_chain_dof(chain) };
     let horizon = unsafe { cuegen_mpc_horizon(mpc) };
@@ -96,9 +110,8 @@ fn eval_and_step_allocate_nothing_of_their_own() {
         let (count, rc) = step(&q, &qd, &window, &mut cmd);
         assert_eq!(rc, 0);
         assert_eq!(cmd.status, StatusCode::Solved as i32);
-        // The first solve of a Clarabel solver also grows its root timer map.
-        if k > 0 {
-            assert_eq!(count, 1, "step {k}: Clarabel's one allocation per solve");
+        if k > 0 || per_solve == 0 {
+            assert_eq!(count, per_solve, "{mpc_toml:?} step {k}");
         }
         q.copy_from_slice(&cmd.q_next[..n]);
         qd.copy_from_slice(&cmd.qd_next[..n]);

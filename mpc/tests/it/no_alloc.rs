@@ -121,6 +121,7 @@ fn step_allocates_only_inside_the_solver() {
         let settings = Settings::builder()
             .mode(mode)
             .objective(objective)
+            .solver(mpc::Solver::Clarabel)
             .build()
             .unwrap();
         let mut mpc = Mpc::new(Hexapod::crp(), settings).unwrap();
@@ -165,7 +166,11 @@ fn step_with_leg_rows_allocates_only_inside_clarabel() {
         .map(|k| [3.0, 3.0 * (0.2 * k as f64).sin(), G, 0.3, 0.0, 0.3])
         .collect();
     for mode in [Mode::Rti, Mode::Sqp] {
-        let settings = Settings::builder().mode(mode).build().unwrap();
+        let settings = Settings::builder()
+            .mode(mode)
+            .solver(mpc::Solver::Clarabel)
+            .build()
+            .unwrap();
         assert!(settings.leg_rows());
         let mut mpc = Mpc::new(chain, settings).unwrap();
         let mut state = State::neutral(6).unwrap();

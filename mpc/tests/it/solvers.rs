@@ -3,31 +3,43 @@
 //! on the presets (hexapod without legs, Sapphire Space with leg rows).
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{CueObjective, Scenario, Settings, Solver, State};
+use mpc::{CueObjective, Mode, Scenario, Settings, Solver, State};
 
 /// From neutral and from a moving state, the first command of both
-/// solvers agrees to 1e-4 of each DoF's acceleration range, with the
-/// physical and the perceived objective.
+/// solvers agrees to 1e-4 of each DoF's acceleration range: every preset,
+/// every mode (on Ruby Space, with leg rows), the perceived objective, and
+/// 100 Hz.
 #[test]
 fn first_commands_agree() {
-    for (preset, objective) in [
-        (Preset::Hexapod, CueObjective::Physical),
-        (Preset::SapphireSpace, CueObjective::Physical),
-        (Preset::MoogClass, CueObjective::Physical),
-        (Preset::Hexapod, CueObjective::Perceived),
-        (Preset::SapphireSpace, CueObjective::Perceived),
+    use CueObjective::{Perceived, Physical};
+    use Mode::{Lti, Mrp, Rti, Sqp};
+    for (preset, objective, mode, dt) in [
+        (Preset::Hexapod, Physical, Rti, 0.05),
+        (Preset::SapphireSpace, Physical, Rti, 0.05),
+        (Preset::MoogClass, Physical, Rti, 0.05),
+        (Preset::RubySpace, Physical, Rti, 0.05),
+        (Preset::RubySpace, Physical, Sqp, 0.05),
+        (Preset::RubySpace, Physical, Lti, 0.05),
+        (Preset::RubySpace, Physical, Mrp, 0.05),
+        (Preset::Hexapod, Perceived, Rti, 0.05),
+        (Preset::SapphireSpace, Perceived, Rti, 0.05),
+        (Preset::SapphireSpace, Physical, Rti, 0.01),
     ] {
         let settings = |solver| {
             Settings::builder()
                 .solver(solver)
                 .objective(objective)
+                .mode(mode)
+                .dt(dt)
+                .horizon((2.0 / dt).round() as usize)
                 .build()
                 .unwrap()
         };
+        let label = format!("{preset} {mode:?} {objective:?} dt {dt}");
         let chain = mpc::presets::chain(preset, Variant::Exact);
         let n = chain.dof();
-        let reference = Scenario::Braking.reference(0.05).unwrap();
-        let window: Vec<[f64; 6]> = reference.samples()[30..].to_vec();
+        let reference = Scenario::Braking.reference(dt).unwrap();
+        let window: Vec<[f64; 6]> = reference.samples()[(1.5 / dt) as usize..].to_vec();
         let limits = chain.limits().clone();
         let moving = State::new(
             &(0..n).map(|i| 0.2 * limits.q_max[i]).collect::<Vec<_>>(),
@@ -38,14 +50,11 @@ fn first_commands_agree() {
             let mut a = mpc::Mpc::new(chain, settings(Solver::Clarabel)).unwrap();
             let mut b = mpc::Mpc::new(chain, settings(Solver::Riccati)).unwrap();
             let (ca, cb) = (a.step(&state, &window), b.step(&state, &window));
-            assert_eq!(ca.status(), cb.status(), "{preset} {objective:?}");
+            assert_eq!(ca.status(), cb.status(), "{label}");
             for i in 0..n {
                 let range = limits.qdd_max[i] - limits.qdd_min[i];
                 let d = (ca.qdd()[i] - cb.qdd()[i]).abs();
-                assert!(
-                    d <= 1e-4 * range,
-                    "{preset} {objective:?} DoF {i}: {d:e} of {range}"
-                );
+                assert!(d <= 1e-4 * range, "{label} DoF {i}: {d:e} of {range}");
             }
         }
     }
