@@ -64,6 +64,16 @@
 //! solver so far used faer without `std`, its scalar fallback, and
 //! favoured the loops (0.93× the time); it has to be redone with `std`
 //! before faer replaces the loops at nine inputs.
+//!
+//! Since these figures the recursion computes `FᵀPF` and `P` on the
+//! upper triangle only and mirrors `P` (`dense::subtract_gram_upper`;
+//! the bench's faer row is faer's triangular `matmul` on the same
+//! triangle): −7 % instructions per step on Sapphire Space at 100 Hz,
+//! −16 % with the perceived objective (`nx = 42`). Building the whole
+//! solver for this CPU's AVX2 and FMA (`-C target-cpu=native`) did not
+//! make a step faster (its user time 1.10× the baseline's, median of five
+//! alternating pairs): the kernels are short and bound by latency and
+//! memory, not by the width of the vector unit.
 #![warn(missing_docs)]
 
 mod clarabel_qp;
