@@ -46,6 +46,8 @@ pub struct Minute {
 pub struct SoakReport {
     /// Controller step, s.
     pub dt: f64,
+    /// The QP solver of the settings.
+    pub solver: mpc::Solver,
     /// Steps simulated.
     pub steps: usize,
     /// Per simulated minute.
@@ -138,6 +140,7 @@ pub fn soak(
             worker: Vec::with_capacity(if run.pipelined { per_minute } else { 0 }),
             report: SoakReport {
                 dt,
+                solver: s.solver(),
                 steps: 0,
                 minutes: Vec::with_capacity(minutes),
                 peak_rss_kib: Vec::with_capacity(minutes),

@@ -17,6 +17,8 @@ use crate::output::{self, micros, progress_bar};
 struct SoakJson {
     preset: &'static str,
     mode: &'static str,
+    /// The QP solver (`riccati` or `clarabel`).
+    solver: &'static str,
     dt: f64,
     steps: usize,
     failures: usize,
@@ -50,6 +52,7 @@ fn summarize(
     SoakJson {
         preset: preset.name(),
         mode: args.mode.name(),
+        solver: r.solver.into(),
         dt: r.dt,
         steps: r.steps,
         failures: r.minutes.iter().map(|m| m.failures).sum(),

@@ -96,6 +96,7 @@ fn soak_deadline_overrun_falls_back_safely() {
     ]);
     let r = &v[0];
     assert_eq!(r["dt"], 0.01, "the soak runs at 100 Hz");
+    assert_eq!(r["solver"], "riccati", "the default solver, named");
     assert_eq!(r["deadline_ms"], 0.001);
     let steps = r["steps"].as_u64().unwrap();
     assert_eq!(steps, 6000);
