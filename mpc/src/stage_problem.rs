@@ -76,24 +76,107 @@ pub(crate) struct StageProblem {
 /// What an entry of a vestibular state's dynamics row holds.
 #[derive(Clone, Copy)]
 enum VestibularEntry {
-    /// `Ad[s][j]` of channel `c`.
+    /// `Ad'[s][j]` of channel `c`.
     State { c: usize, s: usize, j: usize },
-    /// `Bd[s]` of channel `c` times the Jacobian entry `e` of its output.
-    Output { c: usize, s: usize, e: usize },
+    /// `β` of channel `c` times the Jacobian entry `e` of its output (in
+    /// the channel's first state's row).
+    Output { c: usize, e: usize },
+}
+
+/// Channel `c` over stage `k` in the nodes' bases `w_k = H_k v_k`: `H_0 =
+/// I` and `H_{k+1}` the Householder reflection with `H_{k+1} Bd_k = β e₁`,
+/// so that the stage's output enters one state of each channel, not all
+/// of them (on Sapphire Space 108 entries of `F` instead of 270).
+#[derive(Clone, Copy, Default)]
+struct ChannelStage {
+    /// `H_{k+1} Ad_k H_k`, row-major.
+    ad: [f64; 9],
+    /// `β`.
+    beta: f64,
+    /// `C H_{k+1}`: the perceived signal of node `k+1` from `w_{k+1}`.
+    out: [f64; 3],
 }
 
 /// The perceived objective in stage form: the driver's vestibular states
-/// `v` as the last part of `x̃`, `v_{k+1} = Ad v_k + Bd (y_k − g)` in the
-/// dynamics with `y_k` substituted, the tracking cost and the false-cue
-/// bands on the states of node `k+1` in stage `k+1`.
+/// `v` (in the nodes' bases of [`ChannelStage`]) as the last part of `x̃`,
+/// `v_{k+1} = Ad v_k + Bd (y_k − g)` in the dynamics with `y_k`
+/// substituted, the tracking cost and the false-cue bands on the states
+/// of node `k+1` in stage `k+1`.
 struct Vestibular {
     rows: PerceivedRows,
+    /// Per stage and channel, the dynamics in the nodes' bases.
+    stages: Vec<[ChannelStage; CHANNELS]>,
     /// The vestibular entries of every stage's `F` (the same in every
     /// stage), from position `first` on.
     entries: Vec<VestibularEntry>,
     first: usize,
     /// The false-cue band of node `k+1` and channel `c`, at `6k + c`.
     bands: Vec<RowId>,
+}
+
+/// The Householder reflection `H` (`n × n`, row-major, `n = b.len() ≤ 3`)
+/// with `H b = β e₁`, and `β`.
+fn reflector(b: &[f64]) -> ([f64; 9], f64) {
+    let n = b.len();
+    let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let beta = if b[0] >= 0.0 { -norm } else { norm };
+    let mut u = [0.0; 3];
+    u[..n].copy_from_slice(b);
+    u[0] -= beta;
+    let uu: f64 = u.iter().map(|x| x * x).sum();
+    let mut h = [0.0; 9];
+    for i in 0..n {
+        h[i * n + i] = 1.0;
+        if uu > 0.0 {
+            for j in 0..n {
+                h[i * n + j] -= 2.0 * u[i] * u[j] / uu;
+            }
+        }
+    }
+    (h, if uu > 0.0 { beta } else { b[0] })
+}
+
+/// `a b` of two `n × n` row-major matrices.
+fn product(a: &[f64; 9], b: &[f64; 9], n: usize) -> [f64; 9] {
+    let mut p = [0.0; 9];
+    for i in 0..n {
+        for j in 0..n {
+            p[i * n + j] = (0..n).map(|l| a[i * n + l] * b[l * n + j]).sum();
+        }
+    }
+    p
+}
+
+/// The channels' dynamics of every stage of `rows` in the nodes' bases.
+fn node_bases(rows: &PerceivedRows, stages: usize) -> Vec<[ChannelStage; CHANNELS]> {
+    let identity = |n: usize| {
+        let mut h = [0.0; 9];
+        for i in 0..n {
+            h[i * n + i] = 1.0;
+        }
+        h
+    };
+    let mut before: [[f64; 9]; CHANNELS] = std::array::from_fn(|c| identity(rows.stage(0, c).n));
+    (0..stages)
+        .map(|k| {
+            let mut out = [ChannelStage::default(); CHANNELS];
+            for (c, slot) in out.iter_mut().enumerate() {
+                let d = rows.stage(k, c);
+                let n = d.n;
+                let (after, beta) = reflector(&d.bd);
+                let mut ad = [0.0; 9];
+                ad[..n * n].copy_from_slice(&d.ad);
+                slot.ad = product(&product(&after, &ad, n), &before[c], n);
+                slot.beta = beta;
+                for j in 0..n {
+                    // `H` is symmetric.
+                    slot.out[j] = (0..n).map(|i| d.c[i] * after[i * n + j]).sum();
+                }
+                before[c] = after;
+            }
+            out
+        })
+        .collect()
 }
 
 /// The leg rows and their linearisation.
@@ -160,20 +243,20 @@ impl StageProblem {
                 let order = rows.stage(0, c).n;
                 for s in 0..order {
                     entries.extend((0..order).map(|j| VestibularEntry::State { c, s, j }));
-                    entries.extend(
-                        (0..jac_rows.len())
-                            .filter(|&e| jac_rows[e] == c)
-                            .map(|e| VestibularEntry::Output { c, s, e }),
-                    );
                 }
+                entries.extend(
+                    (0..jac_rows.len())
+                        .filter(|&e| jac_rows[e] == c)
+                        .map(|e| VestibularEntry::Output { c, e }),
+                );
             }
             let first = 6 * n;
             for k in 0..m {
                 for &entry in &entries {
                     let (row, col) = match entry {
                         VestibularEntry::State { c, s, j } => (OFFSET[c] + s, vest(OFFSET[c] + j)),
-                        VestibularEntry::Output { c, s, e } => {
-                            (OFFSET[c] + s, output_pattern_col(jac_cols[e], n))
+                        VestibularEntry::Output { c, e } => {
+                            (OFFSET[c], output_pattern_col(jac_cols[e], n))
                         }
                     };
                     let pos = b.dynamics_entry(k, 3 * n + row, col);
@@ -190,6 +273,7 @@ impl StageProblem {
                 }
             }
             Vestibular {
+                stages: node_bases(&rows, m),
                 rows,
                 entries,
                 first,
@@ -349,7 +433,7 @@ impl StageProblem {
         if let Some(v) = &self.perceived {
             for (i, &id) in v.bands.iter().enumerate() {
                 let (a, _, _) = self.qp.row_mut(id);
-                a.copy_from_slice(&v.rows.stage(i / CHANNELS, i % CHANNELS).c);
+                a.copy_from_slice(&v.stages[i / CHANNELS][i % CHANNELS].out[..a.len()]);
             }
         }
         // `(q̇/√(2a s_q))² ≤ (hi − q)/s_q + ξ` and `(q̇/√(2a s_q))² ≤ (q − lo)/s_q + ξ`.
@@ -381,30 +465,26 @@ impl StageProblem {
             for (slot, entry) in f[v.first..].iter_mut().zip(&v.entries) {
                 *slot = match *entry {
                     VestibularEntry::State { c, s, j } => {
-                        let d = v.rows.stage(k, c);
-                        d.ad[s * d.n + j]
+                        v.stages[k][c].ad[s * v.rows.stage(k, c).n + j]
                     }
-                    VestibularEntry::Output { c, s, e } => {
-                        v.rows.stage(k, c).bd[s] * self.jac[k * nnz + e]
-                    }
+                    VestibularEntry::Output { c, e } => v.stages[k][c].beta * self.jac[k * nnz + e],
                 };
             }
             for c in 0..CHANNELS {
-                let d = v.rows.stage(k, c);
                 let y = self.offsets[k][c] - v.rows.input_offset(c);
-                for (slot, bd) in b[3 * n + OFFSET[c]..].iter_mut().zip(&d.bd) {
-                    *slot = bd * y;
-                }
+                let states = &mut b[3 * n + OFFSET[c]..3 * n + OFFSET[c + 1]];
+                states.fill(0.0);
+                states[0] = v.stages[k][c].beta * y;
             }
         }
         let (qp, durations) = (&mut self.qp, &self.durations);
         v.rows.targets(&self.refs, |k, c, p, (lo, hi)| {
-            let d = v.rows.stage(k, c);
+            let order = v.rows.stage(k, c).n;
             let mut a = [(0, 0.0); 3];
-            for (j, (slot, &cj)) in a.iter_mut().zip(&d.c).enumerate() {
+            for (j, (slot, &cj)) in a.iter_mut().zip(&v.stages[k][c].out).enumerate() {
                 *slot = (4 * n + OFFSET[c] + j, cj);
             }
-            qp.add_square(k + 1, &a[..d.n], -p, durations[k] * v.rows.weight(c));
+            qp.add_square(k + 1, &a[..order], -p, durations[k] * v.rows.weight(c));
             let (_, l, h) = qp.row_mut(v.bands[CHANNELS * k + c]);
             (*l, *h) = (lo, hi);
         });
