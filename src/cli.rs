@@ -519,6 +519,25 @@ pub struct TuneWashoutArgs {
     /// their position range on every drive (a constraint of the search).
     #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
     pub min_rail_use: f64,
+    /// Require --min-rail-use only on this drive (a scenario name or the
+    /// CSV path as given; repeatable). Default: every drive.
+    #[arg(long, value_name = "DRIVE")]
+    pub rail_use_on: Vec<String>,
+    /// Require on drive DRIVE (a scenario name, a CSV path as given to
+    /// --input or --check) an f_x RMSE of at most RATIO times the RMS of
+    /// its reference's f_x (what sending nothing gives; repeatable).
+    #[arg(long, value_name = "DRIVE=RATIO", value_parser = parse_drive_ratio)]
+    pub max_fx_ratio: Vec<(String, f64)>,
+    /// A check drive (CSV, columns as --input; repeatable): the tuning
+    /// must stay inside the workspace on it without fallback, but it does
+    /// not enter the objective.
+    #[arg(long, value_name = "FILE")]
+    pub check: Vec<PathBuf>,
+    /// A held specific force as a check drive, `FX,FY,SECONDS` in m/s² and
+    /// s: from rest, ramped in over 0.5 s, then held (repeatable).
+    #[arg(long, value_name = "FX,FY,SECONDS", allow_hyphen_values = true,
+          value_parser = parse_held)]
+    pub check_held: Vec<[f64; 3]>,
     /// Write the table to this file instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -677,4 +696,32 @@ pub struct LegsArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `FX,FY,SECONDS` of `--check-held`: three finite numbers, the duration
+/// positive.
+fn parse_held(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{text}`: {e}"))?;
+    match values[..] {
+        [fx, fy, seconds] if values.iter().all(|v| v.is_finite()) && seconds > 0.0 => {
+            Ok([fx, fy, seconds])
+        }
+        _ => Err(format!(
+            "`{text}`: expected FX,FY,SECONDS (finite, SECONDS > 0)"
+        )),
+    }
+}
+
+/// `DRIVE=RATIO` of `--max-fx-ratio`: a name and a positive number.
+fn parse_drive_ratio(text: &str) -> Result<(String, f64), String> {
+    let bad = || format!("`{text}`: expected DRIVE=RATIO with RATIO > 0");
+    let (drive, ratio) = text.rsplit_once('=').ok_or_else(bad)?;
+    match ratio.trim().parse::<f64>() {
+        Ok(r) if r > 0.0 && r.is_finite() && !drive.is_empty() => Ok((drive.to_owned(), r)),
+        _ => Err(bad()),
+    }
 }

@@ -35,6 +35,16 @@ pub enum CliError {
         /// What is wrong with the list.
         problem: ListProblem,
     },
+    /// A drive named by a flag that is not among the drives of the run.
+    #[error("--{flag}: `{name}` is not one of the drives: {}", drives.join(", "))]
+    UnknownDrive {
+        /// The flag, without dashes.
+        flag: &'static str,
+        /// The name given.
+        name: String,
+        /// The drives' names.
+        drives: Vec<String>,
+    },
     /// Writing an output file failed.
     #[error("{}: {source}", path.display())]
     Write {
@@ -133,6 +143,7 @@ impl CliError {
             CliError::Kinematics(e) => kinematics_input(e),
             CliError::FlagRange { .. }
             | CliError::FlagList { .. }
+            | CliError::UnknownDrive { .. }
             | CliError::Key(_)
             | CliError::Allow(_)
             | CliError::KeyFormat { .. } => true,

@@ -19,9 +19,17 @@
 //! DoF and quantity (position including between samples, velocity,
 //! acceleration) a peak use `|x| / limit` of at most
 //! [`TuningSettings::use_limit`] (95 %); with an xy-drive and a
-//! [`TuningSettings::rail_use`] above 0, on every drive a peak position
-//! use of the rails (the larger of their two axes) of at least that (a
-//! shortfall counts as an excess). The search minimises
+//! [`TuningSettings::rail_use`] above 0, on every drive (or those of
+//! [`TuningSettings::rail_use_drives`]) a peak position use of the rails
+//! (the larger of their two axes) of at least that (a shortfall counts as
+//! an excess); on the drives of [`TuningSettings::max_fx_ratio`], an f_x
+//! RMSE of at most the given fraction of the reference's f_x RMS (what
+//! sending nothing would give; the sustained cue of a braking, issue 21's
+//! target). The *check drives* ([`TuningSettings::checks`], for
+//! example a held corner or a long braking) must meet the same
+//! constraints (not the rails' use) without entering `J`: a tuning that
+//! renders the objective's drives well but runs into an end stop in a
+//! sustained manoeuvre is not a washout a study would ship. The search minimises
 //! `J + 10⁶ (Σ excess + fallbacks + violations)` and returns the best
 //! evaluation that meets the constraints (else the least infeasible one,
 //! reported as such).
@@ -86,6 +94,9 @@ pub struct TuningSettings {
     evaluations: usize,
     use_limit: f64,
     rail_use: f64,
+    rail_use_drives: Option<Vec<usize>>,
+    max_fx_ratio: Vec<(usize, f64)>,
+    checks: Vec<Vec<[f64; 6]>>,
     objective: Settings,
 }
 
@@ -111,9 +122,25 @@ impl TuningSettings {
         self.use_limit
     }
     /// Smallest required peak position use of the rails on every drive
-    /// (0: none).
+    /// (0: none), or on those of [`TuningSettings::rail_use_drives`].
     pub fn rail_use(&self) -> f64 {
         self.rail_use
+    }
+    /// The drives (indices into the objective's references) on which
+    /// [`TuningSettings::rail_use`] is required; `None`: every drive.
+    pub fn rail_use_drives(&self) -> Option<&[usize]> {
+        self.rail_use_drives.as_deref()
+    }
+    /// Per drive (an index into the objective's references, then the
+    /// check drives), the largest allowed f_x RMSE as a fraction of the
+    /// RMS of the reference's f_x.
+    pub fn max_fx_ratio(&self) -> &[(usize, f64)] {
+        &self.max_fx_ratio
+    }
+    /// Drives that must meet the constraints but do not enter the
+    /// objective (each run from the neutral state, at the start's step).
+    pub fn checks(&self) -> &[Vec<[f64; 6]>] {
+        &self.checks
     }
     /// The MPC settings whose weights and false-rotation penalty define the
     /// objective.
@@ -135,6 +162,9 @@ impl Default for TuningSettingsBuilder {
                 evaluations: 3000,
                 use_limit: 0.95,
                 rail_use: 0.0,
+                rail_use_drives: None,
+                max_fx_ratio: Vec::new(),
+                checks: Vec::new(),
                 objective: Settings::default(),
             },
         }
@@ -156,6 +186,28 @@ impl TuningSettingsBuilder {
     /// (used only with an xy-drive). Default `0`.
     pub fn rail_use(mut self, fraction: f64) -> Self {
         self.inner.rail_use = fraction;
+        self
+    }
+    /// Require [`TuningSettingsBuilder::rail_use`] only on these drives
+    /// (indices into the objective's references; an index past them is
+    /// an error of [`tune_washout`]). Default: every drive.
+    pub fn rail_use_drives(mut self, drives: Vec<usize>) -> Self {
+        self.inner.rail_use_drives = Some(drives);
+        self
+    }
+    /// Requires on drive `drive` (an index into the objective's
+    /// references, then the check drives in the order added; past them an
+    /// error of [`tune_washout`]) an f_x RMSE of at most `ratio` times the
+    /// RMS of the reference's f_x, `ratio > 0` (a drive without f_x has
+    /// nothing to meet). Default: none.
+    pub fn max_fx_ratio(mut self, drive: usize, ratio: f64) -> Self {
+        self.inner.max_fx_ratio.push((drive, ratio));
+        self
+    }
+    /// Adds a check drive: the constraints must hold on it, `J` does not
+    /// see it. Default: none.
+    pub fn check(mut self, reference: Vec<[f64; 6]>) -> Self {
+        self.inner.checks.push(reference);
         self
     }
     /// The MPC settings of the objective. Default [`Settings::default`].
@@ -180,6 +232,13 @@ impl TuningSettingsBuilder {
                 reason: "must be in (0, 1]",
             });
         }
+        if let Some(&(_, ratio)) = s.max_fx_ratio.iter().find(|(_, r)| r.is_nan() || *r <= 0.0) {
+            return Err(Error::InvalidSetting {
+                field: "max_fx_ratio",
+                value: ratio,
+                reason: "must be > 0",
+            });
+        }
         if !(s.rail_use >= 0.0 && s.rail_use < s.use_limit) {
             return Err(Error::InvalidSetting {
                 field: "rail_use",
@@ -200,14 +259,17 @@ pub struct Tuning {
     pub cost: f64,
     /// `J` of the start.
     pub initial_cost: f64,
-    /// Peak use of the result over drives, DoFs and quantities.
+    /// Peak use of the result over drives (check drives included), DoFs
+    /// and quantities.
     pub peak_use: f64,
-    /// With an xy-drive, the smallest over drives of the rails' peak
-    /// position use.
+    /// With an xy-drive, the smallest of the rails' peak position use
+    /// over the objective's drives (those of
+    /// [`TuningSettings::rail_use_drives`] where given).
     pub rail_use: Option<f64>,
-    /// Fallbacks of the result over all drives.
+    /// Fallbacks of the result over all drives (check drives included).
     pub fallbacks: usize,
-    /// Limit violations of the result over all drives.
+    /// Limit violations of the result over all drives (check drives
+    /// included).
     pub limit_violations: usize,
     /// Whether the result satisfies every constraint.
     pub feasible: bool,
@@ -490,12 +552,20 @@ impl Problem<'_> {
             violations: 0,
         };
         let initial = State::neutral(self.plant.dof())?;
-        for reference in self.references {
+        // The objective's drives, then the check drives.
+        let drives = self
+            .references
+            .iter()
+            .map(|r| (*r, true))
+            .chain(self.tuning.checks().iter().map(|c| (c.as_slice(), false)));
+        for (k, (reference, in_objective)) in drives.enumerate() {
             let mut washout = Washout::new(self.def, settings.clone())?;
             let sim = simulate(self.plant, &mut washout, reference, &initial);
-            let t = sim.records().len() as f64 * sim.dt();
-            integral += tracking_cost(&sim, self.tuning.objective()) * t;
-            duration += t;
+            if in_objective {
+                let t = sim.records().len() as f64 * sim.dt();
+                integral += tracking_cost(&sim, self.tuning.objective()) * t;
+                duration += t;
+            }
             let dt = sim.dt();
             let mut peak = vec![[0.0f64; 3]; self.plant.dof()];
             for r in sim.records() {
@@ -535,7 +605,22 @@ impl Problem<'_> {
                 }
                 peak.push(legs);
             }
-            if !self.rails.is_empty() {
+            for &(_, ratio) in self.tuning.max_fx_ratio().iter().filter(|(d, _)| *d == k) {
+                let (mut error, mut cue) = (0.0, 0.0);
+                for r in sim.records() {
+                    error += (r.y[0] - r.y_ref[0]).powi(2);
+                    cue += r.y_ref[0] * r.y_ref[0];
+                }
+                if cue > 0.0 {
+                    e.excess += ((error / cue).sqrt() - ratio).max(0.0);
+                }
+            }
+            let rail_use_required = in_objective
+                && self
+                    .tuning
+                    .rail_use_drives()
+                    .is_none_or(|drives| drives.contains(&k));
+            if !self.rails.is_empty() && rail_use_required {
                 let used = self.rails.iter().map(|&i| peak[i][0]).fold(0.0, f64::max);
                 e.rail_use = Some(e.rail_use.map_or(used, |u| u.min(used)));
                 e.excess += (self.tuning.rail_use() - used).max(0.0);
@@ -598,6 +683,24 @@ pub fn tune_washout(
     tuning: &TuningSettings,
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Tuning, Error> {
+    if let Some(&k) = tuning
+        .rail_use_drives()
+        .and_then(|d| d.iter().find(|&&k| k >= references.len()))
+    {
+        return Err(Error::InvalidSetting {
+            field: "rail_use_drives",
+            value: k as f64,
+            reason: "must index a drive of the objective",
+        });
+    }
+    let drives = references.len() + tuning.checks().len();
+    if let Some(&(k, _)) = tuning.max_fx_ratio().iter().find(|(k, _)| *k >= drives) {
+        return Err(Error::InvalidSetting {
+            field: "max_fx_ratio",
+            value: k as f64,
+            reason: "must index a drive (the objective's, then the checks)",
+        });
+    }
     let params = Param::used_by(def);
     // A start outside the search ranges (a table tuned with other bounds)
     // is moved to the nearest point inside, so the result is inside them.

@@ -2,7 +2,7 @@
 //! prints them as a `[washout]` table for a config.
 
 use cuegen::cue::ReferenceSource;
-use cuegen::tune_washout::{table, tune};
+use cuegen::tune_washout::{held, table, tune};
 use mpc::{Scenario, TuningSettings};
 
 use crate::cli::TuneWashoutArgs;
@@ -20,10 +20,52 @@ pub fn run(args: &TuneWashoutArgs) -> Result<String, CliError> {
             .map(|&s| ReferenceSource::Scenario(s))
             .collect(),
     };
-    let budget = TuningSettings::builder()
+    let names: Vec<String> = drives.iter().map(ReferenceSource::name).collect();
+    let mut budget = TuningSettings::builder()
         .evaluations(args.evaluations)
-        .rail_use(args.min_rail_use)
-        .build()?;
+        .rail_use(args.min_rail_use);
+    if !args.rail_use_on.is_empty() {
+        let indices = args
+            .rail_use_on
+            .iter()
+            .map(|name| {
+                names
+                    .iter()
+                    .position(|n| n == name)
+                    .ok_or_else(|| CliError::UnknownDrive {
+                        flag: "rail-use-on",
+                        name: name.clone(),
+                        drives: names.clone(),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        budget = budget.rail_use_drives(indices);
+    }
+    let mut checks = Vec::new();
+    for path in &args.check {
+        let source = ReferenceSource::Csv(path.clone());
+        budget = budget.check(source.load(args.dt)?.samples().to_vec());
+        checks.push(source.name());
+    }
+    let gravity = chain.definition().gravity();
+    for &[f_x, f_y, seconds] in &args.check_held {
+        budget = budget.check(held(f_x, f_y, seconds, args.dt, gravity));
+        checks.push(format!("held {f_x},{f_y},{seconds}"));
+    }
+    // Drives by name: the objective's, then the checks.
+    let all: Vec<String> = names.iter().chain(&checks).cloned().collect();
+    for (name, ratio) in &args.max_fx_ratio {
+        let k = all
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| CliError::UnknownDrive {
+                flag: "max-fx-ratio",
+                name: name.clone(),
+                drives: all.clone(),
+            })?;
+        budget = budget.max_fx_ratio(k, *ratio);
+    }
+    let budget = budget.build()?;
     let bar = progress_bar(args.evaluations, "tuning (evaluations)");
     let t = tune(
         &chain,
@@ -37,7 +79,7 @@ pub fn run(args: &TuneWashoutArgs) -> Result<String, CliError> {
         },
     )?;
     bar.finish_and_clear();
-    let text = table(&chain, &drives, args.dt, &budget, &t);
+    let text = table(&chain, &drives, &checks, args.dt, &budget, &t);
     match &args.output {
         Some(path) => {
             write_file(path, &text)?;

@@ -19,6 +19,7 @@ mod cli_flood;
 mod cli_json;
 mod cli_live;
 mod cli_paper;
+mod cli_tune_washout;
 mod compare_kinematics;
 mod cueing_scenarios;
 mod generated_chains;
