@@ -188,6 +188,91 @@ fn tuning_improves_its_objective_within_its_constraints() {
     assert_eq!(sim.metrics().fallbacks, 0);
 }
 
+/// The rails' use is required only on the drives named, and a check
+/// drive constrains the search without entering `J`: Ruby Space's corner
+/// (in `J`, rails' use at least 0.5 required) and lane change (in `J`, not
+/// required), checked on a held 2 m/s² lateral force. The result meets
+/// every constraint, `J` is the time-weighted mean over the two drives
+/// only, and the held drive runs without a fallback.
+#[test]
+fn check_drives_and_rail_use_drives_constrain_the_search() {
+    let dt = 0.05;
+    let def = Preset::RubySpace.chain();
+    let plant = presets::chain(Preset::RubySpace, Variant::Exact);
+    let corner = Scenario::Corner.reference(dt).unwrap();
+    let lane = Scenario::LaneChange.reference(dt).unwrap();
+    let held: Vec<[f64; 6]> = (0..=600)
+        .map(|k| {
+            let s = (k as f64 * dt / 0.5).min(1.0);
+            [0.0, 2.0 * s, 9.81, 0.0, 0.0, 0.0]
+        })
+        .collect();
+    let budget = TuningSettings::builder()
+        .evaluations(60)
+        .rail_use(0.5)
+        .rail_use_drives(vec![0])
+        .check(held.clone())
+        .build()
+        .unwrap();
+    assert_eq!(budget.rail_use_drives(), Some(&[0][..]));
+    assert_eq!(budget.checks().len(), 1);
+    let start = global_washout(Preset::RubySpace, dt);
+    let t = tune_washout(
+        &def,
+        plant,
+        &[corner.samples(), lane.samples()],
+        &start,
+        &budget,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert!(t.feasible, "{t:?}");
+    let run = |reference: &[[f64; 6]]| {
+        let mut w = Washout::new(&def, t.settings.clone()).unwrap();
+        simulate(plant, &mut w, reference, &State::neutral(9).unwrap())
+    };
+    let (c, l, h) = (run(corner.samples()), run(lane.samples()), run(&held));
+    let rails = |sim: &mpc::Simulation| {
+        sim.metrics().workspace_use[..2]
+            .iter()
+            .fold(0.0f64, |a, &b| a.max(b))
+    };
+    // The rails' use reported is the corner's (the only drive required).
+    assert!(
+        rails(&c) >= 0.5 && (t.rail_use.unwrap() - rails(&c)).abs() < 0.02,
+        "{t:?}"
+    );
+    assert_eq!(h.metrics().fallbacks, 0);
+    let (nc, nl) = (c.records().len() as f64, l.records().len() as f64);
+    let j = (mpc::tracking_cost(&c, budget.objective()) * nc
+        + mpc::tracking_cost(&l, budget.objective()) * nl)
+        / (nc + nl);
+    assert!((j - t.cost).abs() < 1e-9 * t.cost, "{j} vs {}", t.cost);
+    // An index past the drives is an error (for the f_x ratio the checks
+    // count: index 2 is the held drive).
+    let drives = [corner.samples(), lane.samples()];
+    let bad = TuningSettings::builder()
+        .evaluations(5)
+        .rail_use_drives(vec![2])
+        .build()
+        .unwrap();
+    assert!(tune_washout(&def, plant, &drives, &start, &bad, &mut |_, _| {}).is_err());
+    let ratio = |k| {
+        let b = TuningSettings::builder()
+            .evaluations(5)
+            .check(held.clone())
+            .max_fx_ratio(k, 2.0)
+            .build()
+            .unwrap();
+        tune_washout(&def, plant, &drives, &start, &b, &mut |_, _| {})
+    };
+    assert!(ratio(2).is_ok() && ratio(3).is_err());
+    assert!(TuningSettings::builder()
+        .max_fx_ratio(0, 0.0)
+        .build()
+        .is_err());
+}
+
 /// At rest the washout commands nothing on any preset.
 #[test]
 fn rest_gives_no_motion() {
@@ -230,9 +315,8 @@ fn peak_tilt(sim: &mpc::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
 /// at most 0.93 of doing nothing (the RMS of the reference's f_x); in the
 /// corner its roll reaches 3°; no fallback, no violation (the lane change
 /// too); with an xy-drive the rails use at least 30 % of their range in
-/// the corner and the lane change (issue 21's target; Sapphire Space's
-/// lane change is held at its measured level, docs/RESULTS.md "Issue 21:
-/// the rails").
+/// the corner and the lane change (issue 21's targets; measured figures
+/// in docs/RESULTS.md "Issue 21: the rails").
 #[test]
 fn shipped_tuning_renders_sustained_cues() {
     let dt = 0.05;
@@ -289,22 +373,11 @@ fn shipped_tuning_renders_sustained_cues() {
                         pitch >= 5f64.to_radians(),
                         format!("pitch {:.2}°", pitch.to_degrees()),
                     );
+                    // Measured (braking / long braking): hexapod 0.890 /
+                    // 0.657, Ruby Space 0.925 / 0.777, Sapphire Space
+                    // 0.888 / 0.753, moog-class 0.924 / 0.786.
                     let ratio = m.rmse[0] / do_nothing;
-                    // Issue 21's target is 0.93. Ruby Space's shipped table
-                    // misses it on the built-in braking (measured 0.936
-                    // with the rails' channel after a 1500-evaluation
-                    // search, 0.938 before it; the issue stays open on
-                    // it): held here at its measured level, so that a
-                    // regression still fails.
-                    let target = if preset == Preset::RubySpace && *name == "braking" {
-                        0.94
-                    } else {
-                        0.93
-                    };
-                    check(
-                        ratio <= target,
-                        format!("f_x RMSE {ratio:.3} of do-nothing"),
-                    );
+                    check(ratio <= 0.93, format!("f_x RMSE {ratio:.3} of do-nothing"));
                 }
                 "corner" => check(
                     roll >= 3f64.to_radians(),
@@ -313,16 +386,9 @@ fn shipped_tuning_renders_sustained_cues() {
                 _ => {}
             }
             if let (Some(rails), "corner" | "lane change") = (rails, *name) {
-                // Measured: Ruby Space 0.944 / 0.625, Sapphire Space
-                // 0.480 / 0.198 (corner / lane change). Sapphire's lane
-                // change misses 0.30: a y gain that reaches it runs the
-                // rails into their ends in the corner.
-                let target = if preset == Preset::SapphireSpace && *name == "lane change" {
-                    0.19
-                } else {
-                    0.30
-                };
-                check(rails >= target, format!("rails {rails:.3} of their range"));
+                // Measured (corner / lane change): Ruby Space 0.894 /
+                // 0.542, Sapphire Space 0.565 / 0.300.
+                check(rails >= 0.30, format!("rails {rails:.3} of their range"));
             }
         }
     }
