@@ -7,7 +7,7 @@
 //! hexapod geometry, generated and on the tape.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use kinematics_gen::{Preset, TapeChain, Variant};
-use mpc::{presets, LegOutputs};
+use mpc::LegOutputs;
 
 /// 64 seeded states (q in [-0.5, 0.5], qd in [-1, 1], qdd in [-2, 2], like
 /// the CasADi peer harness), cycled so that no call repeats its input.
@@ -28,7 +28,7 @@ fn bench_eval(c: &mut Criterion) {
     let mut group = c.benchmark_group("eval_with_jacobian");
     for &preset in Preset::ALL {
         for &variant in Variant::ALL {
-            let chain = presets::chain(preset, variant);
+            let chain = presets::chain(preset.name(), variant.name()).expect("a generated preset");
             let xs = states(chain.dof());
             let mut y = [0.0; 6];
             let mut jac = vec![0.0; chain.jacobian_rows().len()];
@@ -60,7 +60,8 @@ fn bench_eval(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("eval_y");
     for &preset in Preset::ALL {
-        let chain = presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let xs = states(chain.dof());
         let mut y = [0.0; 6];
         let mut k = 0;
@@ -81,7 +82,8 @@ fn bench_eval(c: &mut Criterion) {
 fn bench_legs(c: &mut Criterion) {
     let mut group = c.benchmark_group("eval_legs");
     for &preset in Preset::ALL {
-        let chain = presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let Some(legs) = chain.legs() else { continue };
         let xs = states(chain.dof());
         let mut out = LegOutputs::default();

@@ -6,10 +6,8 @@
 use std::time::{Duration, Instant};
 
 use kinematics_gen::{Preset, Range, Variant};
-use mpc::{
-    simulate_with, Blocking, Chain, Metrics, Observer, Pacer, Recorder, Scenario, Settings, State,
-    Step,
-};
+use mpc::{Blocking, Chain, Settings, State};
+use studies::{simulate_with, Metrics, Observer, Pacer, Recorder, Scenario, Step};
 
 use crate::chain_source::{Backend, LoadedChain, ResolvedChain};
 use crate::controller::{Controller, CueMode};
@@ -22,11 +20,11 @@ pub const BATCH: usize = 256;
 /// Distinct input states, cycled so no call sees its predecessor's input.
 pub const STATES: usize = 64;
 
-/// Median and 99th percentile (nearest rank, [`mpc::percentile`]) of
+/// Median and 99th percentile (nearest rank, [`studies::percentile`]) of
 /// `samples` (sorted in place; at least one).
 pub fn median_p99(samples: &mut [f64]) -> (f64, f64) {
     samples.sort_by(f64::total_cmp);
-    let at = |p: f64| mpc::percentile(samples, p).expect("at least one sample");
+    let at = |p: f64| studies::percentile(samples, p).expect("at least one sample");
     (at(0.5), at(0.99))
 }
 

@@ -6,10 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use kinematics_gen::{Chain as ChainDef, Preset, Variant};
-use mpc::{
-    presets, Chain, Legs, Limits, Outputs, RuntimeChain, Scenario, SettingsBuilder,
-    WashoutSettingsBuilder,
-};
+use mpc::{Chain, Legs, Limits, Outputs, RuntimeChain, SettingsBuilder, WashoutSettingsBuilder};
+use studies::Scenario;
 
 use crate::error::Error;
 
@@ -133,7 +131,7 @@ impl ResolvedChain {
     /// ```
     /// use cuegen::chain_source::ResolvedChain;
     /// use kinematics_gen::Preset;
-    /// use mpc::Scenario;
+    /// use studies::Scenario;
     /// let chain = ResolvedChain::preset(Preset::RubySpace).with_oracle(Scenario::Corner);
     /// assert!(chain.oracle().is_some());
     /// ```
@@ -166,7 +164,9 @@ impl ResolvedChain {
     /// The chain in `variant` on its [`ResolvedChain::backend`].
     pub fn chain(&self, variant: Variant) -> Result<LoadedChain, Error> {
         match self.preset {
-            Some(p) => Ok(LoadedChain::Generated(presets::chain(p, variant))),
+            Some(p) => Ok(LoadedChain::Generated(
+                presets::chain(p.name(), variant.name()).expect("a generated preset"),
+            )),
             None => self.tape(variant),
         }
     }

@@ -10,7 +10,8 @@ use cuegen::chain_source::ResolvedChain;
 use cuegen::controller::CueMode;
 use cuegen::cue::{ReferenceSource, RunSettings};
 use kinematics_gen::{Preset, Variant};
-use mpc::{MetricsSettings, SettingsBuilder, Weight};
+use mpc::{SettingsBuilder, Weight};
+use studies::MetricsSettings;
 
 use crate::cli_error::CliError;
 
@@ -251,7 +252,7 @@ pub struct PaperArgs {
 pub struct ReferenceArgs {
     /// A built-in scenario: corner, lane-change, braking, slalom, urban.
     #[arg(long)]
-    pub scenario: Option<mpc::Scenario>,
+    pub scenario: Option<studies::Scenario>,
     /// A CSV file with columns t,f_x,f_y,f_z,omega_x,omega_y,omega_z (SI units,
     /// specific force including gravity, at the driver's head).
     #[arg(long, value_name = "FILE")]
@@ -502,7 +503,7 @@ pub struct TuneWashoutArgs {
     /// Tune on this built-in scenario only (an oracle tuning); default:
     /// every built-in scenario (the global tuning).
     #[arg(long, conflicts_with = "input")]
-    pub scenario: Option<mpc::Scenario>,
+    pub scenario: Option<studies::Scenario>,
     /// Tune on this CSV file (columns t,f_x,f_y,f_z,omega_x,omega_y,omega_z).
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
@@ -556,7 +557,7 @@ pub struct CompareCueingArgs {
     pub preset: Option<Preset>,
     /// Only this scenario (default: every scenario).
     #[arg(long)]
-    pub scenario: Option<mpc::Scenario>,
+    pub scenario: Option<studies::Scenario>,
     /// Controller settings.
     #[command(flatten)]
     pub controller: ControllerArgs,

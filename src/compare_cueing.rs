@@ -2,8 +2,9 @@
 //! metrics that compare them.
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{Chain, Metrics, MetricsSettings, Scenario};
+use mpc::Chain;
 use rayon::prelude::*;
+use studies::{Metrics, MetricsSettings, Scenario};
 
 use crate::chain_source::ResolvedChain;
 use crate::controller::CueMode;

@@ -5,10 +5,8 @@
 use std::path::PathBuf;
 
 use kinematics_gen::Variant;
-use mpc::{
-    simulate_with, Chain, MetricsSettings, Preview, Previewed, Recorder, Reference, Scenario,
-    Settings, SettingsBuilder, Simulation, State, Status, Step,
-};
+use mpc::{Chain, Preview, Previewed, Settings, SettingsBuilder, State, Status};
+use studies::{simulate_with, MetricsSettings, Recorder, Reference, Scenario, Simulation, Step};
 
 use crate::chain_source::ResolvedChain;
 use crate::controller::{Controller, CueMode};
@@ -36,7 +34,7 @@ impl ReferenceSource {
     pub fn load(&self, dt: f64) -> Result<Reference, Error> {
         Ok(match self {
             ReferenceSource::Scenario(s) => s.reference(dt)?,
-            ReferenceSource::Csv(p) => mpc::read_reference_csv(p, dt)?,
+            ReferenceSource::Csv(p) => studies::read_reference_csv(p, dt)?,
         })
     }
 }

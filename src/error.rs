@@ -17,10 +17,10 @@ pub enum Error {
     Controller(#[from] mpc::Error),
     /// A vehicle reference that cannot be sampled at the step asked for.
     #[error(transparent)]
-    Reference(#[from] mpc::ReferenceError),
+    Reference(#[from] studies::ReferenceError),
     /// A vehicle CSV file that cannot be read.
     #[error(transparent)]
-    ReferenceInput(#[from] mpc::ReferenceInputError),
+    ReferenceInput(#[from] studies::ReferenceInputError),
     /// The `washout-oracle` mode on a chain and drive without a committed
     /// per-scenario tuning (it has one for each preset on each built-in
     /// scenario).

@@ -8,8 +8,8 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use mpc::Reference;
 use serde::Serialize;
+use studies::Reference;
 
 use crate::cli_error::CliError;
 

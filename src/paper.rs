@@ -4,7 +4,7 @@
 //! and the same forcing through the `paper` and `small-angle` variants.
 
 use kinematics_gen::{Outputs, Preset, Variant};
-use mpc::{presets, Chain};
+use mpc::Chain;
 use rayon::prelude::*;
 
 use crate::forcing::Sinusoids;
@@ -227,7 +227,8 @@ pub fn run_conditions(times: &[f64]) -> Vec<ConditionRun> {
     CONDITIONS
         .par_iter()
         .map(|c| {
-            let chain = presets::chain(c.yaw_drive.preset(), Variant::Exact);
+            let chain = presets::chain(c.yaw_drive.preset().name(), Variant::Exact.name())
+                .expect("a generated preset");
             let delta = delta_f(&simulate(chain, &c.forcing(), times));
             ConditionRun {
                 condition: *c,
@@ -245,8 +246,10 @@ pub fn sweep(
     times: &[f64],
     progress: impl Fn() + Sync,
 ) -> (Vec<f64>, Vec<f64>) {
-    let below = presets::chain(Preset::RubySpace, Variant::Exact);
-    let above = presets::chain(Preset::SapphireSpace, Variant::Exact);
+    let below = presets::chain(Preset::RubySpace.name(), Variant::Exact.name())
+        .expect("a generated preset");
+    let above = presets::chain(Preset::SapphireSpace.name(), Variant::Exact.name())
+        .expect("a generated preset");
     let results: Vec<(f64, f64)> = amplitudes_deg
         .par_iter()
         .map(|&a| {
@@ -290,8 +293,16 @@ pub fn compare_variants(times: &[f64]) -> Vec<VariantComparison> {
         .map(|&(c, variant)| {
             let forcing = c.forcing();
             let preset = c.yaw_drive.preset();
-            let exact = simulate(presets::chain(preset, Variant::Exact), &forcing, times);
-            let other = simulate(presets::chain(preset, variant), &forcing, times);
+            let exact = simulate(
+                presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset"),
+                &forcing,
+                times,
+            );
+            let other = simulate(
+                presets::chain(preset.name(), variant.name()).expect("a generated preset"),
+                &forcing,
+                times,
+            );
             let diff = |f: fn(&Outputs) -> [f64; 3]| -> Vec<f64> {
                 exact
                     .iter()

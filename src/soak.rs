@@ -1,13 +1,14 @@
 //! Long closed-loop runs: the urban scenario on repeat, every step
 //! counted for limits, failures, fallbacks and deadline misses, with the
 //! step times per simulated minute and the process's memory read along
-//! the way. The loop is [`mpc::simulate_with`]; the [`SoakObserver`]
+//! the way. The loop is [`studies::simulate_with`]; the [`SoakObserver`]
 //! keeps one minute of step times at a time, so memory stays bounded.
 
 use std::time::Duration;
 
 use kinematics_gen::Variant;
-use mpc::{simulate_with, Chain, Observer, Pacer, Repeated, Scenario, State, Step, Tally};
+use mpc::{Chain, State};
+use studies::{simulate_with, Observer, Pacer, Repeated, Scenario, Step, Tally};
 
 use crate::chain_source::ResolvedChain;
 use crate::controller::Controller;
@@ -22,7 +23,7 @@ fn steps_per_minute(dt: f64) -> usize {
 /// Statistics of one simulated minute.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Minute {
-    /// Median step time (nearest rank, [`mpc::percentile`]).
+    /// Median step time (nearest rank, [`studies::percentile`]).
     pub p50: Duration,
     /// 99th-percentile step time (nearest rank).
     pub p99: Duration,
@@ -90,7 +91,7 @@ impl Observer<Controller> for SoakObserver<'_> {
         }
         let worker_p99 = (!self.worker.is_empty()).then(|| {
             self.worker.sort_unstable();
-            mpc::percentile(&self.worker, 0.99).unwrap_or_default()
+            studies::percentile(&self.worker, 0.99).unwrap_or_default()
         });
         let t = &mut self.tally;
         self.report.minutes.push(Minute {

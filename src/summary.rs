@@ -4,8 +4,9 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use mpc::{Metrics, Preview, Reference, Settings, Simulation};
+use mpc::{Preview, Settings};
 use serde::Serialize;
+use studies::{Metrics, Reference, Simulation};
 
 /// Rate axes, in the order of [`Metrics::false_rotation_s`].
 pub const RATE_AXES: [&str; 3] = [
@@ -19,40 +20,40 @@ pub fn micros(d: Duration) -> f64 {
     d.as_secs_f64() * 1e6
 }
 
-/// `"smoothness"`: [`mpc::Smoothness`] with the jerk keyed by DoF name
+/// `"smoothness"`: [`studies::Smoothness`] with the jerk keyed by DoF name
 /// (NaN, e.g. at `dt ≥ 1/6 s`, is written as `null`).
 #[derive(Clone, Debug, Serialize)]
 pub struct SmoothnessJson {
-    /// [`mpc::Smoothness::f_hf`], m/s².
+    /// [`studies::Smoothness::f_hf`], m/s².
     pub f_hf: f64,
-    /// [`mpc::Smoothness::omega_hf`], rad/s.
+    /// [`studies::Smoothness::omega_hf`], rad/s.
     pub omega_hf: f64,
-    /// [`mpc::Smoothness::f_hf_reference`], m/s².
+    /// [`studies::Smoothness::f_hf_reference`], m/s².
     pub f_hf_reference: f64,
-    /// [`mpc::Smoothness::omega_hf_reference`], rad/s.
+    /// [`studies::Smoothness::omega_hf_reference`], rad/s.
     pub omega_hf_reference: f64,
-    /// [`mpc::Smoothness::jerk_rms`] by DoF name, m/s³ or rad/s³.
+    /// [`studies::Smoothness::jerk_rms`] by DoF name, m/s³ or rad/s³.
     pub jerk_rms: BTreeMap<String, f64>,
 }
 
-/// `"perceived"`: [`mpc::Perceived`] keyed by channel (a NaN correlation
+/// `"perceived"`: [`studies::Perceived`] keyed by channel (a NaN correlation
 /// is written as `null`).
 #[derive(Clone, Debug, Serialize)]
 pub struct PerceivedJson {
-    /// [`mpc::Perceived::rmse`].
+    /// [`studies::Perceived::rmse`].
     pub rmse: BTreeMap<&'static str, f64>,
-    /// [`mpc::Perceived::correlation`].
+    /// [`studies::Perceived::correlation`].
     pub correlation: BTreeMap<&'static str, Option<f64>>,
-    /// [`mpc::Perceived::false_cue_s`], s.
+    /// [`studies::Perceived::false_cue_s`], s.
     pub false_cue_s: BTreeMap<&'static str, f64>,
-    /// [`mpc::Perceived::missing_cue_s`], s.
+    /// [`studies::Perceived::missing_cue_s`], s.
     pub missing_cue_s: BTreeMap<&'static str, f64>,
-    /// [`mpc::Perceived::scaled_cue_s`], s.
+    /// [`studies::Perceived::scaled_cue_s`], s.
     pub scaled_cue_s: BTreeMap<&'static str, f64>,
 }
 
 impl PerceivedJson {
-    fn new(p: &mpc::Perceived) -> Self {
+    fn new(p: &studies::Perceived) -> Self {
         let by = |v: [f64; 6]| Reference::CHANNELS.into_iter().zip(v).collect();
         PerceivedJson {
             rmse: by(p.rmse),
@@ -218,7 +219,7 @@ impl CueSummary {
                 .collect(),
             max_leg_use: m
                 .max_leg_use
-                .map(|u| mpc::LEG_NAMES.into_iter().zip(u).collect()),
+                .map(|u| studies::LEG_NAMES.into_iter().zip(u).collect()),
             limit_violations: m.limit_violations,
             fallbacks: m.fallbacks,
             solver: SolverJson {

@@ -1,10 +1,11 @@
 //! Tuning the washout baseline of a chain as studies do
-//! ([`mpc::tune_washout`]): on every built-in scenario (the global tuning a
+//! ([`studies::tune_washout`]): on every built-in scenario (the global tuning a
 //! configuration ships in its `[washout]` table) or on one drive (a
 //! per-scenario oracle tuning).
 
 use kinematics_gen::Variant;
-use mpc::{Reference, Tuning, TuningSettings, WashoutSettingsBuilder};
+use mpc::WashoutSettingsBuilder;
+use studies::{Reference, Tuning, TuningSettings};
 
 use crate::chain_source::ResolvedChain;
 use crate::cue::ReferenceSource;
@@ -34,7 +35,7 @@ pub fn tune(
         .collect::<Result<_, _>>()?;
     let samples: Vec<&[[f64; 6]]> = references.iter().map(Reference::samples).collect();
     let plant = chain.chain(Variant::Exact)?;
-    Ok(mpc::tune_washout(
+    Ok(studies::tune_washout(
         chain.definition(),
         &plant,
         &samples,

@@ -10,7 +10,8 @@ use cuegen::compare_cueing::{compare_cueing, CueingRun};
 use cuegen::controller::CueMode;
 use cuegen::cue::{self, RunSettings};
 use kinematics_gen::Preset;
-use mpc::{tracking_cost, MetricsSettings, Scenario, Settings};
+use mpc::Settings;
+use studies::{tracking_cost, MetricsSettings, Scenario};
 
 fn settings() -> RunSettings {
     RunSettings::new(CueMode::Washout, Settings::builder())

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use cuegen_capi::*;
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, Mpc, Settings, State};
+use mpc::{Mpc, Settings, State};
 
 /// Median of `rounds` timings of `calls` calls of `f`, ns per call.
 fn ns_per_call(rounds: usize, calls: usize, mut f: impl FnMut()) -> f64 {
@@ -49,7 +49,7 @@ fn main() {
         .nth(1)
         .map_or(Ok(Preset::Hexapod), |p| p.parse())
         .expect("a preset name");
-    let direct = presets::chain(preset, Variant::Exact);
+    let direct = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let n = direct.dof();
     let name = CString::new(preset.name()).unwrap();
     let mut chain = null_mut();

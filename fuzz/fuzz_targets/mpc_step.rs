@@ -9,7 +9,7 @@
 //! of rows given (0 to 8) and those rows of six values each; the rest of
 //! the window repeats the last given row (or rest, `[0, 0, g, 0, 0, 0]`). The
 //! state starts at neutral and follows the commands by `mpc::integrate`,
-//! the exact integration of the double integrator that `mpc::simulate`
+//! the exact integration of the double integrator that `studies::simulate`
 //! uses as the plant.
 //!
 //! Invariants: `step` never panics; every command is finite and within the
@@ -22,7 +22,7 @@
 use std::cell::RefCell;
 
 use libfuzzer_sys::fuzz_target;
-use mpc::{presets, Chain, FallbackReason, Mode, Mpc, Settings, State, Status, MAX_DOF};
+use mpc::{Chain, FallbackReason, MAX_DOF, Mode, Mpc, Settings, State, Status};
 
 /// Steps per input: enough for the state to reach the limits under full
 /// acceleration (hexapod ranges ≤ 0.5 m at ≥ 3 m/s² take ≤ 0.6 s = 12 steps

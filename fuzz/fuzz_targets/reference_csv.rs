@@ -1,4 +1,4 @@
-//! `mpc::read_reference` on arbitrary bytes.
+//! `studies::read_reference` on arbitrary bytes.
 //!
 //! The first byte picks the resampling step from a list of valid ones; the
 //! rest is the file. Invariants: it never panics; every error names the
@@ -9,7 +9,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use mpc::{read_reference, Reference, ReferenceInputError};
+use studies::{read_reference, Reference, ReferenceInputError};
 
 /// Valid resampling steps, s (the reader's range is `[1e-4, 1]`).
 const STEPS: [f64; 5] = [0.01, 0.05, 0.001, Reference::MIN_DT, Reference::MAX_DT];

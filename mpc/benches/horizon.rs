@@ -7,9 +7,8 @@
 mod common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod};
-use mpc::{
-    simulate, Blocking, Metrics, MotionCueing, Mpc, Settings, State, Washout, WashoutSettings,
-};
+use mpc::{Blocking, MotionCueing, Mpc, Settings, State, Washout, WashoutSettings};
+use studies::{simulate, Metrics};
 
 fn run(cueing: &mut dyn MotionCueing, dt: f64, f: &dyn Fn(f64) -> [f64; 6]) -> Metrics {
     let refs = reference((20.0 / dt).round() as usize, dt, f);

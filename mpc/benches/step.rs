@@ -10,7 +10,8 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use mpc::{presets, Blocking, Chain, Mpc, Scenario, Settings, State};
+use mpc::{Blocking, Chain, Mpc, Settings, State};
+use studies::Scenario;
 
 const DT: f64 = 0.05;
 

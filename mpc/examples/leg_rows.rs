@@ -11,10 +11,8 @@
 //! `cargo run --release -p cuegen-mpc --example leg_rows`
 
 use kinematics_gen::{HexapodLimits, Preset, Variant};
-use mpc::{
-    integrate, presets, simulate, Chain, LegOutputs, Limits, Mpc, Outputs, RuntimeChain, Scenario,
-    Settings, State,
-};
+use mpc::{integrate, Chain, LegOutputs, Limits, Mpc, Outputs, RuntimeChain, Settings, State};
+use studies::{simulate, Scenario};
 
 /// A chain without its legs: the MPC neither plans nor checks them.
 struct Blind<'a>(&'a dyn Chain);
@@ -60,7 +58,8 @@ fn main() {
     println!("| preset | scenario | samples past stroke | incl. between samples | max overshoot (m) | stroke (m) |");
     println!("|---|---|---|---|---|---|");
     for preset in PRESETS {
-        let chain = presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let legs = chain.legs().unwrap();
         let l = *legs.leg_limits();
         let mut jac = vec![0.0; legs.leg_jacobian_rows().len()];
@@ -116,7 +115,8 @@ fn main() {
     println!("| preset | scenario | box limits | legs limits |");
     println!("|---|---|---|---|");
     for preset in PRESETS {
-        let boxed = presets::chain(preset, Variant::Exact);
+        let boxed =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let def = preset
             .chain()
             .with_hexapod_limits(HexapodLimits::Legs)
@@ -150,7 +150,8 @@ fn main() {
     println!("| preset | dt (s) | N | leg rows | p50 (ms) | p99 (ms) | max (ms) | fallbacks |");
     println!("|---|---|---|---|---|---|---|---|");
     for preset in PRESETS {
-        let chain = presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         for (dt, horizon) in [(0.05, 40), (0.01, 200)] {
             let reference = Scenario::Slalom.reference(dt).unwrap();
             for rows in [false, true] {

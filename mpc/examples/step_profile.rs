@@ -10,7 +10,8 @@
 //! target/release/examples/step_profile sapphire-space 100`.
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, simulate, Blocking, Mpc, Scenario, Settings, State};
+use mpc::{Blocking, Mpc, Settings, State};
+use studies::{simulate, Scenario};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -38,7 +39,7 @@ fn main() {
     }
     let settings = settings.build().unwrap();
     let dt = settings.dt();
-    let chain = presets::chain(preset, Variant::Exact);
+    let chain = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let mut mpc = Mpc::new(chain, settings).unwrap();
     let reference = scenario.reference(dt).unwrap();
     let samples = &reference.samples()[..steps.min(reference.samples().len())];

@@ -502,7 +502,6 @@ pub(crate) fn penalty(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::generated::presets;
     use kinematics_gen::{Preset, Variant};
 
     /// The central difference of `J` along `qd` is the polarised `K` (exact
@@ -512,7 +511,8 @@ mod tests {
     #[test]
     fn velocity_gradient_matches_polarisation() {
         for preset in [Preset::SapphireSpace, Preset::MoogClass, Preset::RubySpace] {
-            let chain = presets::chain(preset, Variant::Exact);
+            let chain =
+                presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
             let legs = chain.legs().expect("a preset with a hexapod geometry");
             let n = chain.dof();
             let limits = chain.limits();

@@ -1,14 +1,16 @@
 //! Model-predictive motion cueing on generated kinematic chains, solved with
-//! Clarabel.
+//! Clarabel or the stage-structured Riccati solver of `cuegen-qp`.
 //!
 //! [`Mpc`] plans the accelerations of every DoF of a [`Chain`] so that the
 //! specific force and body rates at the driver's head (the CRP) follow a
 //! reference, within the workspace limits; [`Washout`] is the classical
-//! baseline. Both implement [`MotionCueing`]; [`simulate_with`] runs either
-//! in closed loop and shows every step to an [`Observer`] ([`simulate`]
-//! records them all), and [`Metrics`] summarises a recorded run: tracking,
-//! workspace, smoothness (content above 3 Hz, jerk), false rotation,
-//! deadline misses and step times.
+//! baseline. Both implement [`MotionCueing`]: one step takes the state and
+//! the window of reference rows ahead and gives a [`Command`] with its
+//! [`Status`]. [`Pipelined`] runs the MPC a tick ahead in a worker thread,
+//! [`Previewed`] predicts the reference ahead of the present, [`Park`]
+//! brings the platform to neutral. The closed loop, the scenarios and the
+//! metrics that judge a run are the studies' (`cuegen-studies`); the preset
+//! chains' generated code is `cuegen-presets`.
 //!
 //! # Formulation
 //!
@@ -135,75 +137,46 @@ mod command;
 mod config;
 mod cueing;
 mod error;
-mod generated;
 mod grid;
-mod highpass;
 mod integrator;
 mod leg_rows;
-mod metrics;
 mod mpc;
 mod objective;
-mod observer;
 mod park;
 mod perceived_rows;
-mod percentile;
 pub mod perception;
 mod pipelined;
 mod plan;
 mod preview;
 mod problem;
-mod reference;
-mod reference_input;
 mod runtime_chain;
 mod safety;
-mod scenario;
 mod settings;
-mod simulate;
-mod smoothness;
 mod stage_problem;
 mod state;
-mod tally;
 mod terminal;
-mod tuning;
-mod vehicle;
 mod vestibular;
 mod washout;
 mod washout_legs;
-mod windows;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
 pub use command::{Command, FallbackAction, FallbackReason, Status};
 pub use cuegen_runtime::Outputs;
 pub use cueing::MotionCueing;
 pub use error::Error;
-pub use generated::presets;
 pub use grid::Blocking;
 pub use integrator::{position_range, step as integrate};
-pub use metrics::{Metrics, MetricsSettings, MetricsSettingsBuilder, LEG_NAMES};
 pub use mpc::{Mpc, Stats, StepTimes};
-pub use observer::{LegStep, Observer, Pacer, Step};
 pub use park::Park;
-pub use percentile::percentile;
-pub use perception::{Perceived, Perception, Thresholds};
+pub use perception::{Perception, Thresholds, GRAVITY};
 pub use pipelined::Pipelined;
 pub use plan::{Plan, Sample};
 pub use preview::{Preview, Previewed};
 pub use qp::QpFailure;
-pub use reference::{Reference, ReferenceError, GRAVITY};
-pub use reference_input::{
-    read_reference, read_reference_csv, write_reference_csv, ReferenceInputError,
-};
 pub use runtime_chain::RuntimeChain;
-pub use scenario::{ParseScenarioError, Scenario};
 pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
 };
-pub use simulate::{simulate, simulate_with, Record, Recorder, Simulation};
-pub use smoothness::Smoothness;
 pub use state::{State, MAX_DOF};
-pub use tally::Tally;
-pub use tuning::{tracking_cost, tune_washout, Tuning, TuningSettings, TuningSettingsBuilder};
-pub use vehicle::{Pose, Trajectory};
 pub use vestibular::{Canal, Otolith, Vestibular};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
-pub use windows::{ReferenceWindows, Repeated};

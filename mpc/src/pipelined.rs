@@ -64,7 +64,8 @@ const STATE_MATCH: f64 = 1e-9;
 /// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
 /// # }
 /// # let limits = || Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
-/// use mpc::{simulate, Mpc, Pipelined, Settings, State};
+/// use mpc::{Mpc, Pipelined, Settings, State};
+/// use studies::simulate;
 /// let settings = Settings::builder().horizon(20).build().unwrap();
 /// let reference = vec![[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]; 40];
 /// let neutral = State::neutral(1).unwrap();

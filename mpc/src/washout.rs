@@ -822,12 +822,13 @@ impl Filters {
 ///
 /// ```
 /// use kinematics_gen::{Preset, Variant};
-/// use mpc::{presets, simulate, MotionCueing, State, Washout, WashoutSettings};
+/// use mpc::{MotionCueing, State, Washout, WashoutSettings};
+/// use studies::simulate;
 /// let def = Preset::SapphireSpace.chain();
 /// let mut w = Washout::new(&def, WashoutSettings::default()).unwrap();
 /// let cmd = w.step(&State::neutral(9).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
 /// assert!(cmd.qdd()[0] > 0.0 && cmd.qdd()[3] > 0.0); // rails and hexapod surge
-/// let plant = presets::chain(Preset::SapphireSpace, Variant::Exact);
+/// let plant = presets::chain(Preset::SapphireSpace.name(), Variant::Exact.name()).expect("a generated preset");
 /// let run = simulate(plant, &mut w, &[[0.0, 0.0, 9.81, 0.0, 0.0, 0.0]; 20], &State::neutral(9).unwrap());
 /// assert_eq!(run.metrics().fallbacks, 0);
 /// ```

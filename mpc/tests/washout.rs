@@ -9,10 +9,8 @@ use std::path::Path;
 
 use common::{global_washout, REST};
 use kinematics_gen::{parse_config, Preset, Stage, Variant};
-use mpc::{
-    presets, simulate, tune_washout, MotionCueing, Scenario, State, TuningSettings, Washout,
-    WashoutSettings, WashoutSettingsBuilder,
-};
+use mpc::{MotionCueing, State, Washout, WashoutSettings, WashoutSettingsBuilder};
+use studies::{simulate, tune_washout, Scenario, TuningSettings};
 
 /// With the committed global tuning, the washout never falls back and
 /// never leaves a limit on any preset and built-in scenario, and its peak
@@ -23,7 +21,8 @@ fn global_tuning_stays_inside_the_workspace() {
     let dt = 0.05;
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         for &scenario in Scenario::ALL {
             let reference = scenario.reference(dt).unwrap();
             let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
@@ -162,7 +161,8 @@ fn washout_table_in_a_config() {
 #[test]
 fn tuning_improves_its_objective_within_its_constraints() {
     let def = Preset::RubySpace.chain();
-    let plant = presets::chain(Preset::RubySpace, Variant::Exact);
+    let plant = presets::chain(Preset::RubySpace.name(), Variant::Exact.name())
+        .expect("a generated preset");
     let corner = Scenario::Corner.reference(0.05).unwrap();
     let budget = TuningSettings::builder().evaluations(150).build().unwrap();
     let t = tune_washout(
@@ -184,7 +184,7 @@ fn tuning_improves_its_objective_within_its_constraints() {
     // The result is what it claims: rerun it.
     let mut w = Washout::new(&def, t.settings.clone()).unwrap();
     let sim = simulate(plant, &mut w, corner.samples(), &State::neutral(9).unwrap());
-    assert!((mpc::tracking_cost(&sim, budget.objective()) - t.cost).abs() < 1e-9 * t.cost);
+    assert!((studies::tracking_cost(&sim, budget.objective()) - t.cost).abs() < 1e-9 * t.cost);
     assert_eq!(sim.metrics().fallbacks, 0);
 }
 
@@ -206,7 +206,7 @@ fn rest_gives_no_motion() {
 /// yaw-drive below it; turned by the drive's angle for one above it, the
 /// Sapphire Space, whose cabin tilts by a mix of the hexapod's roll and
 /// pitch when the drive has turned).
-fn peak_tilt(sim: &mpc::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
+fn peak_tilt(sim: &studies::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
     let at = |n: &str| def.dofs().iter().position(|d| d.name == n);
     let stage = |k: Stage| def.stages().iter().position(|s| *s == k);
     let above = stage(Stage::YawDrive) > stage(Stage::Hexapod);
@@ -240,11 +240,12 @@ fn shipped_tuning_renders_sustained_cues() {
         env!("CARGO_MANIFEST_DIR"),
         "/../data/drives/long-braking.csv"
     );
-    let long = mpc::read_reference_csv(csv, dt).unwrap();
+    let long = studies::read_reference_csv(csv, dt).unwrap();
     let mut missed = Vec::new();
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let drives = [
             ("braking", Scenario::Braking.reference(dt).unwrap()),
             ("long braking", long.clone()),

@@ -10,7 +10,8 @@
 mod common;
 
 use kinematics_gen::{Chain as ChainDef, Preset, Stage, Variant};
-use mpc::{presets, simulate, Scenario, State, Washout, WashoutSettings};
+use mpc::{State, Washout, WashoutSettings};
+use studies::{simulate, Scenario};
 
 use common::global_washout;
 
@@ -414,7 +415,8 @@ fn matches_a_second_implementation() {
     let dt = 0.05;
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         for settings in [
             global_washout(preset, dt),
             WashoutSettings::builder().dt(dt).build().unwrap(),
@@ -489,7 +491,8 @@ fn tilt_rises_at_its_rate_limit_to_the_tilted_share_of_gravity() {
     let dt = 0.05;
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let n = def.dofs().len();
         let settings = global_washout(preset, dt);
         let names: Vec<&str> = def.dofs().iter().map(|d| d.name.as_str()).collect();

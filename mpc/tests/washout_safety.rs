@@ -8,8 +8,9 @@
 mod common;
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, simulate, State, Washout, WashoutSettings};
+use mpc::{State, Washout, WashoutSettings};
 use proptest::prelude::*;
+use studies::simulate;
 
 use common::{global_washout, REST};
 
@@ -124,7 +125,7 @@ proptest! {
         let refs = build(&segments);
         let settings = if shipped { global_washout(preset, DT) } else { drawn(&u) };
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let mut washout = Washout::new(&def, settings).unwrap();
         let sim = simulate(plant, &mut washout, &refs, &State::neutral(plant.dof()).unwrap());
         let m = sim.metrics();
@@ -155,7 +156,8 @@ fn refused_commands_brake_inside_the_workspace() {
         .collect();
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant = presets::chain(preset, Variant::Exact);
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let settings = WashoutSettings::builder().dt(DT).build().unwrap();
         let mut washout = Washout::new(&def, settings).unwrap();
         let sim = simulate(

@@ -413,7 +413,7 @@ fn cue<'py>(
     let summary = serde_json::to_string(&CueSummary::new(&info, &sim, &m))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let records = sim.records();
-    let rows = |n: usize, f: &dyn Fn(&mpc::Record) -> &[f64]| {
+    let rows = |n: usize, f: &dyn Fn(&studies::Record) -> &[f64]| {
         let flat: Vec<f64> = records.iter().flat_map(|r| f(r).iter().copied()).collect();
         Array2::from_shape_vec((records.len(), n), flat)
             .expect("every record has n entries")

@@ -79,7 +79,7 @@ struct MpcRow {
     /// The QP had the leg rows (`--leg-rows on` on a chain with a hexapod
     /// geometry; always `false` without one).
     leg_rows: bool,
-    /// Steps that fell back to braking ([`mpc::Metrics::fallbacks`]).
+    /// Steps that fell back to braking ([`studies::Metrics::fallbacks`]).
     fallbacks: usize,
     /// The worker's time per tick, µs (`null` unless pipelined).
     worker_us_p50: Option<f64>,

@@ -6,9 +6,10 @@ use std::fmt::Write;
 use cuegen::compare_cueing::{compare_cueing, CueingRun};
 use cuegen::controller::CueMode;
 use kinematics_gen::Preset;
-use mpc::{Scenario, SettingsBuilder};
+use mpc::SettingsBuilder;
 use plot::{Figure, LineStyle, Series};
 use serde::Serialize;
+use studies::Scenario;
 
 use crate::cli::CompareCueingArgs;
 use crate::cli_error::CliError;

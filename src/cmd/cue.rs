@@ -6,8 +6,9 @@ use std::path::Path;
 use cuegen::cue::{self, ReferenceSource, ServoSample};
 use cuegen::summary::{CueSummary, RunInfo};
 use kinematics_gen::Variant;
-use mpc::{Chain, Metrics, Simulation};
+use mpc::Chain;
 use plot::{Figure, LineStyle, Series};
+use studies::{Metrics, Simulation};
 
 use crate::cli::CueArgs;
 use crate::cli_error::CliError;
@@ -137,7 +138,7 @@ fn plots(
         legs.x_label("t", "s")
             .y_label("|l − l_mid| / half stroke", "-")
             .hline(1.0, "end of stroke");
-        for (leg, name) in mpc::LEG_NAMES.iter().enumerate() {
+        for (leg, name) in studies::LEG_NAMES.iter().enumerate() {
             let y = steps.iter().map(|s| s.stroke_use(limits)[leg]).collect();
             legs.series(Series::new(*name, t.clone(), y).color(leg));
         }

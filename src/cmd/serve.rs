@@ -129,7 +129,7 @@ impl ServeJson {
     ) -> Self {
         let mut sorted = r.step_times.clone();
         sorted.sort_unstable();
-        let p = |q| mpc::percentile(&sorted, q).map_or(0.0, micros);
+        let p = |q| studies::percentile(&sorted, q).map_or(0.0, micros);
         ServeJson {
             chain: chain.name().to_owned(),
             mode: args.mode.name(),

@@ -3,7 +3,7 @@
 
 use cuegen::cue::ReferenceSource;
 use cuegen::tune_washout::{table, tune};
-use mpc::{Scenario, TuningSettings};
+use studies::{Scenario, TuningSettings};
 
 use crate::cli::TuneWashoutArgs;
 use crate::cli_error::CliError;

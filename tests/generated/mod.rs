@@ -1,5 +1,5 @@
 //! The preset modules that `mpc`'s build script generates
-//! (`mpc::presets::<preset>::<variant>`), gathered as values so that tests
+//! (`presets::<preset>::<variant>`), gathered as values so that tests
 //! can loop over every preset and variant, and their mapping to the
 //! hand-written reference (`crate::reference`).
 
@@ -7,7 +7,6 @@
 #![allow(dead_code)]
 
 use kinematics_gen::{Preset, Variant};
-use mpc::presets;
 use nalgebra::DMatrix;
 
 use crate::reference::{ChainKind, Model, Rng};

@@ -5,7 +5,6 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use kinematics_gen::{Preset, TapeChain, Variant};
-use mpc::presets;
 
 /// Counts the allocations (and reallocations) of the current thread, so
 /// that the tests running beside it in this binary are not counted.
@@ -53,7 +52,8 @@ fn chain_evaluation_allocates_nothing() {
     assert!(seen >= 1, "the counter sees allocations");
     for &preset in Preset::ALL {
         for &variant in Variant::ALL {
-            let generated = presets::chain(preset, variant);
+            let generated =
+                presets::chain(preset.name(), variant.name()).expect("a generated preset");
             let mut tape = TapeChain::new(&preset.chain(), variant).unwrap();
             let n = generated.dof();
             let (q, qd, qdd) = (vec![0.1; n], vec![0.2; n], vec![0.3; n]);

@@ -7,7 +7,8 @@ use cuegen::compare_cueing::{compare_cueing, CueingRun};
 use cuegen::controller::CueMode;
 use cuegen::cue::RunSettings;
 use kinematics_gen::Preset;
-use mpc::{MetricsSettings, Scenario, Settings};
+use mpc::Settings;
+use studies::{MetricsSettings, Scenario};
 
 /// RMS of the three specific-force RMSEs, m/s².
 fn f_rmse(r: &CueingRun) -> f64 {

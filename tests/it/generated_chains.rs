@@ -1,4 +1,4 @@
-//! The generated preset modules (`mpc::presets`, every preset × variant)
+//! The generated preset modules (`presets`, every preset × variant)
 //! against the tape interpreter (bit for bit), against the hand-written
 //! reference (values and Jacobians), and their sparsity patterns.
 //!
@@ -302,9 +302,9 @@ fn patterns_are_consistent_csc() {
 /// gives the same names, limits, pattern and values through the trait.
 #[test]
 fn chain_impls_wrap_the_module_and_equal_the_tape() {
-    use mpc::{presets, Chain, Limits, RuntimeChain};
+    use mpc::{Chain, Limits, RuntimeChain};
     for m in generated::all() {
-        let chain = presets::chain(m.preset, m.variant);
+        let chain = presets::chain(m.preset.name(), m.variant.name()).expect("a generated preset");
         let tape = RuntimeChain::new(&m.preset.chain(), m.variant).unwrap();
         let [q_min, q_max, qd_min, qd_max, qdd_min, qdd_max] = m.limits;
         let limits = Limits::from_slices(q_min, q_max, qd_min, qd_max, qdd_min, qdd_max);
@@ -354,9 +354,8 @@ fn chain_impls_wrap_the_module_and_equal_the_tape() {
 /// A state of the wrong length gives NaN, not a panic.
 #[test]
 fn chain_impls_write_nan_on_a_wrong_length() {
-    use mpc::presets;
     for m in generated::all() {
-        let chain = presets::chain(m.preset, m.variant);
+        let chain = presets::chain(m.preset.name(), m.variant.name()).expect("a generated preset");
         let short = vec![0.0; m.dof() - 1];
         let ok = vec![0.0; m.dof()];
         let (mut y, mut jac) = ([0.0; 6], vec![0.0; m.jac.nnz]);

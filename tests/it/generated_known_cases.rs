@@ -1,5 +1,5 @@
 //! Hand-derived closed forms through the generated preset chains
-//! (`mpc::presets`, via the module table in `generated/`), and the MRP as
+//! (`presets`, via the module table in `generated/`), and the MRP as
 //! the CRP of a zero offset (`Chain::with_crp_offset`).
 //!
 //! Tolerance `VALUE = 1e-12` absolute on O(10) outputs: both sides are a few

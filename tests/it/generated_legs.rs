@@ -1,5 +1,5 @@
 //! The generated leg functions of every preset with a hexapod geometry
-//! (`Chain::legs` of `mpc::presets`, every variant) against the
+//! (`Chain::legs` of `presets`, every variant) against the
 //! hand-written inverse kinematics with dual numbers
 //! (`reference::legs`), the tape interpreter bit for bit, and known cases
 //! of the geometry: equal legs in pure heave on a symmetric hexapod, the
@@ -71,7 +71,10 @@ fn every_preset_with_a_geometry_has_generated_legs() {
     );
     for p in Preset::ALL {
         for &v in Variant::ALL {
-            let has = mpc::presets::chain(*p, v).legs().is_some();
+            let has = presets::chain(p.name(), v.name())
+                .expect("a generated preset")
+                .legs()
+                .is_some();
             assert_eq!(has, presets.contains(p), "{p}/{v}");
         }
     }
@@ -86,7 +89,7 @@ fn generated_legs_match_the_reference_and_the_tape() {
     for (preset, geometry) in with_geometry() {
         let r = reference(&geometry);
         for &variant in Variant::ALL {
-            let chain = mpc::presets::chain(preset, variant);
+            let chain = presets::chain(preset.name(), variant.name()).expect("a generated preset");
             let legs = chain.legs().expect("legs");
             let mut tape = TapeChain::new(&preset.chain(), variant).unwrap();
             let hexapod = hexapod_dofs(chain);
@@ -157,7 +160,8 @@ fn generated_legs_match_the_reference_and_the_tape() {
 #[test]
 fn pure_heave_gives_equal_legs() {
     for (preset, geometry) in with_geometry() {
-        let chain = mpc::presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let legs = chain.legs().unwrap();
         let hexapod = hexapod_dofs(chain);
         for z in [-0.1, 0.0, 0.05, 0.12] {
@@ -217,7 +221,8 @@ fn single_dof_reach_ends_at_a_leg_limit() {
             }
         }
         if preset == Preset::MoogClass {
-            let chain = mpc::presets::chain(preset, Variant::Exact);
+            let chain =
+                presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
             let hexapod = hexapod_dofs(chain);
             let l = chain.limits();
             for (k, dof) in reach.iter().enumerate() {

@@ -63,7 +63,8 @@ pub fn summary(child: Child) -> serde_json::Value {
 /// last at neutral (and a parking setpoint, if `served` parked for some
 /// ticks).
 pub fn assert_inside_and_parked(setpoints: &[Setpoint], served: &serde_json::Value) {
-    let chain = mpc::presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     let l = chain.limits();
     assert!(setpoints.len() > 10, "{} setpoints", setpoints.len());
     for s in setpoints {

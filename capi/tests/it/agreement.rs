@@ -7,7 +7,7 @@ use std::ptr::null_mut;
 
 use cuegen_capi::*;
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, Mpc, Settings, State};
+use mpc::{Mpc, Settings, State};
 
 fn open(name: &str) -> *mut OpenChain {
     let name = CString::new(name).unwrap();
@@ -20,7 +20,8 @@ fn open(name: &str) -> *mut OpenChain {
 fn eval_matches_the_generated_chain() {
     for &preset in Preset::ALL {
         let chain = open(preset.name());
-        let direct = presets::chain(preset, Variant::Exact);
+        let direct =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let n = direct.dof();
         assert_eq!(unsafe { cuegen_chain_dof(chain) }, n);
         let q: Vec<f64> = (0..n).map(|i| 0.01 * (i as f64 + 1.0)).collect();
@@ -78,7 +79,8 @@ fn mpc_steps_match_the_rust_mpc() {
     );
     // The MPC owns a copy: the chain may go first.
     unsafe { cuegen_chain_free(chain) };
-    let direct_chain = presets::chain(preset, Variant::Exact);
+    let direct_chain =
+        presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let n = direct_chain.dof();
     let mut direct = Mpc::new(
         direct_chain,

@@ -4,7 +4,7 @@
 //! Run with `cargo run --release -p custom-chain-example`.
 
 use custom_chain_example::{arm_sim, cue, f_rmse, rail_hexapod, washout};
-use mpc::Scenario;
+use studies::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     use rail_hexapod::exact as rail;

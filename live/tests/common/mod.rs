@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use kinematics_gen::{Preset, Variant};
 use live::{serve, ServeReport, ServeSettings, Setpoint};
-use mpc::{presets, Chain, Mpc, Preview, Previewed, Settings};
+use mpc::{Chain, Mpc, Preview, Previewed, Settings};
 
 pub const G: f64 = 9.81;
 pub const REST: [f64; 6] = [0.0, 0.0, G, 0.0, 0.0, 0.0];
@@ -21,7 +21,7 @@ pub fn controller(dt: f64) -> Previewed<Mpc<&'static (dyn Chain + Sync)>> {
 }
 
 pub fn controller_on(preset: Preset, dt: f64) -> Previewed<Mpc<&'static (dyn Chain + Sync)>> {
-    let chain = presets::chain(preset, Variant::Exact);
+    let chain = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let settings = Settings::builder().dt(dt).horizon(20).build().unwrap();
     Previewed::new(Mpc::new(chain, settings).unwrap(), Preview::Hold, REST, 20).unwrap()
 }
@@ -103,7 +103,8 @@ pub fn run(
     let (listen, commands) = (free_port(), free_port());
     let receiver = UdpSocket::bind(commands).unwrap();
     let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
-    let chain = presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     let settings = settings(listen, commands);
     let log = Mutex::new(Vec::new());
     let (report, received) = std::thread::scope(|s| {

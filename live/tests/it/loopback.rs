@@ -10,7 +10,8 @@ use std::time::Duration;
 
 use kinematics_gen::{Preset, Variant};
 use live::{replay, serve, Format, LiveError, ReplaySettings, Sample, ServeSettings};
-use mpc::{integrate, presets, MotionCueing, Scenario, State};
+use mpc::{integrate, MotionCueing, State};
+use studies::Scenario;
 
 use crate::common;
 
@@ -28,7 +29,8 @@ fn replayed_drive_matches_offline() {
     let (listen, commands) = (free_port(), free_port());
     let receiver = UdpSocket::bind(commands).unwrap();
     let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
-    let chain = presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     let log = Mutex::new(Vec::new());
     let (report, sent, received) = std::thread::scope(|s| {
         let rx = s.spawn(|| receive(receiver, &done));
@@ -111,7 +113,8 @@ fn faults_are_counted_and_silence_fades_to_neutral() {
     let (listen, commands) = (free_port(), free_port());
     let receiver = UdpSocket::bind(commands).unwrap();
     let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
-    let chain = presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     let last_reference = Mutex::new([0.0; 6]);
     let (report, received) = std::thread::scope(|s| {
         let rx = s.spawn(|| receive(receiver, &done));
@@ -177,7 +180,8 @@ fn faults_are_counted_and_silence_fades_to_neutral() {
 #[test]
 fn absent_receiver_does_not_block() {
     let dt = 0.05;
-    let chain = presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     let settings =
         ServeSettings::new(free_port(), free_port()).with_duration(Some(Duration::from_secs(1)));
     let mut c = controller(dt);
@@ -206,7 +210,8 @@ fn setpoints_at_a_multiple_of_the_controller_rate() {
     let (listen, commands) = (free_port(), free_port());
     let receiver = UdpSocket::bind(commands).unwrap();
     let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
-    let chain = presets::chain(Preset::MoogClass, Variant::Exact);
+    let chain = presets::chain(Preset::MoogClass.name(), Variant::Exact.name())
+        .expect("a generated preset");
     let (report, mut received) = std::thread::scope(|s| {
         let rx = s.spawn(|| receive(receiver, &done));
         let server = s.spawn(|| {
@@ -285,7 +290,8 @@ fn setpoints_at_a_multiple_of_the_controller_rate() {
 /// refused before anything is sent.
 #[test]
 fn output_rate_must_be_a_multiple_of_the_controller_rate() {
-    let chain = presets::chain(Preset::Hexapod, Variant::Exact);
+    let chain =
+        presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
     for rate in [30.0, 0.0, -100.0, f64::NAN] {
         let settings = ServeSettings::new(free_port(), free_port())
             .with_duration(Some(Duration::from_secs(1)))

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use common::{run, G, REST};
 use live::{replay, Format, ForzaMotion, Key, ReplaySettings, Sample, ServeSettings, SourcePolicy};
-use mpc::Scenario;
+use studies::Scenario;
 
 const DT: f64 = 0.05;
 /// Packets go out two ticks apart, so that every used one is the
@@ -406,10 +406,11 @@ fn forza_replay_cues_as_cue1() {
 /// `replay` before anything is bound or sent.
 #[test]
 fn key_needs_cuegen_packets() {
-    let chain = mpc::presets::chain(
-        kinematics_gen::Preset::Hexapod,
-        kinematics_gen::Variant::Exact,
-    );
+    let chain = presets::chain(
+        kinematics_gen::Preset::Hexapod.name(),
+        kinematics_gen::Variant::Exact.name(),
+    )
+    .expect("a generated preset");
     let key = Some(Key::new([1; 32]));
     for format in [Format::BeamNg, Format::Forza] {
         let settings = ServeSettings::new(common::free_port(), common::free_port())

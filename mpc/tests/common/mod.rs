@@ -4,9 +4,8 @@
 #![allow(dead_code)] // every test binary uses a different part of this module
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{
-    integrate, presets, simulate, Chain, Limits, Metrics, Scenario, Settings, State, MAX_DOF,
-};
+use mpc::{integrate, Chain, Limits, Settings, State, MAX_DOF};
+use studies::{simulate, Metrics, Scenario};
 
 /// Gravity, m/s².
 pub const G: f64 = 9.81;
@@ -246,7 +245,7 @@ pub fn advance(state: &State, qdd: &[f64], dt: f64) -> State {
 /// The metrics of `scenario` run in closed loop on the exact generated
 /// `preset` with `settings`, from neutral.
 pub fn run_scenario(preset: Preset, scenario: Scenario, settings: Settings) -> Metrics {
-    let chain = presets::chain(preset, Variant::Exact);
+    let chain = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let reference = scenario.reference(settings.dt()).unwrap();
     let mut mpc = mpc::Mpc::new(chain, settings).unwrap();
     let sim = simulate(

@@ -10,7 +10,8 @@
 use crate::common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod, G};
-use mpc::{simulate, Mode, Mpc, Settings, Simulation, State, Washout, WashoutSettings};
+use mpc::{Mode, Mpc, Settings, State, Washout, WashoutSettings};
+use studies::{simulate, Simulation};
 
 const DT: f64 = 0.05;
 const STEPS: usize = 240;

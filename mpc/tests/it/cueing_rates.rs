@@ -13,7 +13,8 @@
 //! them.
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, simulate, Metrics, Mpc, Scenario, Settings, State};
+use mpc::{Mpc, Settings, State};
+use studies::{simulate, Metrics, Scenario};
 
 /// 2 s of preview at each rate: `(dt, N)`.
 const RATES: [(f64, usize); 3] = [(0.05, 40), (0.02, 100), (0.01, 200)];
@@ -39,7 +40,7 @@ fn seconds(scenario: Scenario) -> f64 {
 /// neutral with the default settings at `(dt, N)`.
 fn run(preset: Preset, scenario: Scenario, (dt, horizon): (f64, usize)) -> Metrics {
     let settings = Settings::builder().dt(dt).horizon(horizon).build().unwrap();
-    let chain = presets::chain(preset, Variant::Exact);
+    let chain = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
     let reference = scenario.reference(dt).unwrap();
     let samples = reference.samples();
     let n = samples

@@ -1,11 +1,11 @@
 //! Inputs found by the `reference_csv` fuzz target (fuzz/, docs/FUZZING.md)
 //! that once panicked or named a wrong line.
 
-use mpc::{read_reference, ReferenceInputError};
+use studies::{read_reference, ReferenceInputError};
 
 const HEADER: &str = "t,f_x,f_y,f_z,omega_x,omega_y,omega_z";
 
-fn read(text: &str) -> Result<mpc::Reference, ReferenceInputError> {
+fn read(text: &str) -> Result<studies::Reference, ReferenceInputError> {
     read_reference(text.as_bytes(), "fuzz.csv", 0.01)
 }
 

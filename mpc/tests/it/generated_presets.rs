@@ -6,13 +6,15 @@ use crate::common;
 
 use common::{longitudinal_step, reference};
 use kinematics_gen::{Preset, Variant};
-use mpc::{presets, simulate, Mode, Mpc, Settings, State};
+use mpc::{Mode, Mpc, Settings, State};
+use studies::simulate;
 
 #[test]
 fn presets_track_a_step_inside_their_limits() {
     let refs = reference(120, 0.05, longitudinal_step(1.0, 0.2));
     for &preset in Preset::ALL {
-        let chain = presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let theta = chain
             .dof_names()
             .iter()

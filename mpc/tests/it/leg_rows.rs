@@ -6,10 +6,9 @@
 //! the safety fallback; the same for random and extreme references.
 
 use kinematics_gen::{HexapodGeometry, HexapodLimits, Preset, Variant};
-use mpc::{
-    integrate, presets, simulate, Chain, Mpc, RuntimeChain, Scenario, Settings, Simulation, State,
-};
+use mpc::{integrate, Chain, Mpc, RuntimeChain, Settings, State};
 use proptest::prelude::*;
+use studies::{simulate, Scenario, Simulation};
 
 /// Points per step of the independent check.
 const SUBSTEPS: usize = 20;
@@ -48,7 +47,9 @@ fn leg_extremes(geometry: &HexapodGeometry, chain: &dyn Chain, sim: &Simulation)
 /// the same configuration with `hexapod_limits = "legs"` otherwise.
 fn chain(preset: Preset, mode: HexapodLimits) -> Box<dyn Chain> {
     match mode {
-        HexapodLimits::Box => Box::new(presets::chain(preset, Variant::Exact)),
+        HexapodLimits::Box => Box::new(
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset"),
+        ),
         HexapodLimits::Legs => {
             let def = preset.chain().with_hexapod_limits(mode).unwrap();
             Box::new(RuntimeChain::new(&def, Variant::Exact).unwrap())
@@ -191,7 +192,8 @@ fn legs_mode_reaches_generated_and_tape_chains() {
     let boxed =
         kinematics_gen::generate_source(&Preset::MoogClass.chain(), Variant::Exact).unwrap();
     assert!(boxed.contains("::cuegen_runtime::HexapodLimits::Box;"));
-    let generated = presets::chain(Preset::MoogClass, Variant::Exact);
+    let generated = presets::chain(Preset::MoogClass.name(), Variant::Exact.name())
+        .expect("a generated preset");
     assert_eq!(
         generated.legs().unwrap().hexapod_limits(),
         HexapodLimits::Box

@@ -3,10 +3,11 @@
 //! between samples, and the braking fallback keeps it so.
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{integrate, presets, simulate, Chain, LegOutputs, Mpc, Scenario, Settings, State};
+use mpc::{integrate, Chain, LegOutputs, Mpc, Settings, State};
+use studies::{simulate, Scenario};
 
 /// Leg lengths and speeds at 20 points of every step of a run.
-fn worst_legs(chain: &dyn Chain, records: &[mpc::Record], dt: f64) -> (f64, f64, f64) {
+fn worst_legs(chain: &dyn Chain, records: &[studies::Record], dt: f64) -> (f64, f64, f64) {
     let legs = chain.legs().expect("a geometry");
     let l = *legs.leg_limits();
     let n = chain.dof();
@@ -41,7 +42,8 @@ fn worst_legs(chain: &dyn Chain, records: &[mpc::Record], dt: f64) -> (f64, f64,
 /// stroke and speed limit throughout, between samples too.
 #[test]
 fn legs_stay_inside_whatever_the_plan() {
-    let chain = presets::chain(Preset::MoogClass, Variant::Exact);
+    let chain = presets::chain(Preset::MoogClass.name(), Variant::Exact.name())
+        .expect("a generated preset");
     for scenario in [Scenario::Braking, Scenario::Corner] {
         let settings = Settings::builder().build().unwrap();
         let mut mpc = Mpc::new(chain, settings).unwrap();

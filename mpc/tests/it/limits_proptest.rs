@@ -6,11 +6,9 @@
 use crate::common;
 
 use common::{Hexapod, REST};
-use mpc::{
-    simulate, FallbackReason, Mode, Mpc, Settings, Simulation, State, Status, Washout,
-    WashoutSettings,
-};
+use mpc::{FallbackReason, Mode, Mpc, Settings, State, Status, Washout, WashoutSettings};
 use proptest::prelude::*;
+use studies::{simulate, Simulation};
 
 const DT: f64 = 0.05;
 const HORIZON: usize = 20;

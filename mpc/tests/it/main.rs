@@ -22,8 +22,6 @@ mod park;
 mod perceived;
 mod pipelined;
 mod plan_sampling;
-mod reference_input;
-mod scenarios;
 mod settings;
 mod solvers;
 mod sqp;

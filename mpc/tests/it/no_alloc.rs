@@ -156,10 +156,11 @@ fn step_allocates_only_inside_the_solver() {
 #[test]
 fn step_with_leg_rows_allocates_only_inside_clarabel() {
     let (first, per_solve) = clarabel_allocations_per_solve();
-    let chain = mpc::presets::chain(
-        kinematics_gen::Preset::MoogClass,
-        kinematics_gen::Variant::Exact,
-    );
+    let chain = presets::chain(
+        kinematics_gen::Preset::MoogClass.name(),
+        kinematics_gen::Variant::Exact.name(),
+    )
+    .expect("a generated preset");
     assert!(chain.legs().is_some());
     let window: Vec<[f64; 6]> = (0..60)
         .map(|k| [3.0, 3.0 * (0.2 * k as f64).sin(), G, 0.3, 0.0, 0.3])
@@ -188,10 +189,11 @@ fn step_with_leg_rows_allocates_only_inside_clarabel() {
 /// `Mpc::new`).
 #[test]
 fn riccati_step_with_leg_rows_allocates_nothing() {
-    let chain = mpc::presets::chain(
-        kinematics_gen::Preset::MoogClass,
-        kinematics_gen::Variant::Exact,
-    );
+    let chain = presets::chain(
+        kinematics_gen::Preset::MoogClass.name(),
+        kinematics_gen::Variant::Exact.name(),
+    )
+    .expect("a generated preset");
     let window: Vec<[f64; 6]> = (0..60)
         .map(|k| [3.0, 3.0 * (0.2 * k as f64).sin(), G, 0.3, 0.0, 0.3])
         .collect();

@@ -5,7 +5,8 @@
 use crate::common;
 
 use kinematics_gen::Preset;
-use mpc::{CueObjective, Metrics, Mode, Scenario, Settings};
+use mpc::{CueObjective, Mode, Settings};
+use studies::{Metrics, Scenario};
 
 /// RMS over channels `range` of the perceived RMSE.
 fn perceived_rmse(m: &Metrics, range: std::ops::Range<usize>) -> f64 {

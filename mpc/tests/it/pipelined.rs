@@ -5,7 +5,8 @@ use crate::common;
 use std::time::Duration;
 
 use common::{advance, lateral_sine, longitudinal_step, reference, Hexapod, CRP};
-use mpc::{simulate, FallbackReason, Mpc, Pipelined, Settings, State, Status};
+use mpc::{FallbackReason, Mpc, Pipelined, Settings, State, Status};
+use studies::simulate;
 
 fn settings(deadline: Option<Duration>) -> Settings {
     Settings::builder()

@@ -3,7 +3,8 @@
 //! on the presets (hexapod without legs, Sapphire Space with leg rows).
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{Scenario, Settings, Solver, State};
+use mpc::{Settings, Solver, State};
+use studies::Scenario;
 
 fn settings(solver: Solver) -> Settings {
     Settings::builder().solver(solver).build().unwrap()
@@ -14,7 +15,8 @@ fn settings(solver: Solver) -> Settings {
 #[test]
 fn first_commands_agree() {
     for preset in [Preset::Hexapod, Preset::SapphireSpace, Preset::MoogClass] {
-        let chain = mpc::presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let n = chain.dof();
         let reference = Scenario::Braking.reference(0.05).unwrap();
         let window: Vec<[f64; 6]> = reference.samples()[30..].to_vec();
@@ -49,20 +51,22 @@ fn closed_loop_matches_clarabel() {
         (Preset::SapphireSpace, Scenario::Corner),
     ] {
         {
-            let chain = mpc::presets::chain(preset, Variant::Exact);
+            let chain =
+                presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
             let run = |solver| {
                 let s = settings(solver);
                 let reference = scenario.reference(s.dt()).unwrap();
                 let mut controller = mpc::Mpc::new(chain, s).unwrap();
                 let initial = State::neutral(chain.dof()).unwrap();
-                mpc::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
+                studies::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
             };
             let (c, r) = (run(Solver::Clarabel), run(Solver::Riccati));
             for m in [&c, &r] {
                 assert_eq!(m.fallbacks, 0, "{preset} {scenario}");
                 assert_eq!(m.limit_violations, 0, "{preset} {scenario}");
             }
-            let f_rmse = |m: &mpc::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
+            let f_rmse =
+                |m: &studies::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
             let (fc, fr) = (f_rmse(&c), f_rmse(&r));
             assert!(
                 (fr - fc).abs() <= 0.01 * fc,

@@ -5,7 +5,8 @@
 use crate::common;
 
 use common::{limits, reference, Hexapod, REST};
-use mpc::{simulate, Mpc, Settings, State};
+use mpc::{Mpc, Settings, State};
+use studies::simulate;
 
 const DT: f64 = 0.05;
 

@@ -3,7 +3,7 @@
 //! than the classical washout gives on the same chain.
 
 use custom_chain_example::{cue, f_rmse, washout};
-use mpc::Scenario;
+use studies::Scenario;
 
 #[test]
 fn mpc_on_the_generated_rail_hexapod_beats_the_washout() {

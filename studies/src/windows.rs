@@ -30,7 +30,7 @@ impl ReferenceWindows for [[f64; 6]] {
 /// # Example
 ///
 /// ```
-/// use mpc::{ReferenceWindows, Repeated};
+/// use studies::{ReferenceWindows, Repeated};
 /// let cycle = [[0.0, 0.0, 9.81, 0.0, 0.0, 0.0], [1.0, 0.0, 9.81, 0.0, 0.0, 0.0]];
 /// let drive = Repeated::new(&cycle, 3, 1_000_000);
 /// assert_eq!(drive.steps(), 1_000_000);

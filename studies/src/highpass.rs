@@ -6,7 +6,7 @@
 //! computes it (design by the bilinear transform with the cutoff
 //! prewarped, so the single-pass gain is exactly −3 dB at `f_c`; two
 //! second-order sections; steady-state initial conditions), and checked
-//! against scipy on the committed fixture `mpc/tests/data/sosfiltfilt.txt`:
+//! against scipy on the committed fixture `studies/tests/data/sosfiltfilt.txt`:
 //!
 //! - *Order.* 4 is the order of the designed filter. Run forward and then
 //!   backward, the phase cancels and the magnitude is squared: the overall
@@ -340,7 +340,7 @@ mod tests {
         y: Vec<f64>,
     }
 
-    /// The cases of `mpc/tests/data/sosfiltfilt.txt` (its generator,
+    /// The cases of `studies/tests/data/sosfiltfilt.txt` (its generator,
     /// `sosfiltfilt.py` beside it, describes the format).
     fn scipy_fixture() -> Vec<Case> {
         let text = include_str!("../tests/data/sosfiltfilt.txt");

@@ -2,10 +2,6 @@
 
 use thiserror::Error;
 
-/// Gravitational acceleration of the built-in scenarios' at-rest specific
-/// force (and of a recorded drive's rest check), m/s².
-pub const GRAVITY: f64 = 9.81;
-
 /// Vehicle motion at the driver's head, sampled at a fixed step.
 ///
 /// Every row is `[f_x, f_y, f_z, omega_x, omega_y, omega_z]`: specific force
@@ -22,7 +18,7 @@ pub const GRAVITY: f64 = 9.81;
 /// # Example
 ///
 /// ```
-/// use mpc::Reference;
+/// use studies::Reference;
 ///
 /// let rest = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
 /// let brake = [-2.0, 0.0, 9.81, 0.0, 0.0, 0.0];
@@ -30,7 +26,7 @@ pub const GRAVITY: f64 = 9.81;
 /// assert_eq!(reference.len(), 2);
 /// assert_eq!(reference.duration(), 0.01);
 /// assert_eq!(reference.window(1, 4), &[brake; 4]);
-/// # Ok::<(), mpc::ReferenceError>(())
+/// # Ok::<(), studies::ReferenceError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reference {
@@ -206,7 +202,7 @@ mod tests {
 
     fn ramp(n: usize) -> Vec<[f64; 6]> {
         (0..n)
-            .map(|i| [i as f64, 0.0, GRAVITY, 0.0, 0.0, 0.0])
+            .map(|i| [i as f64, 0.0, mpc::GRAVITY, 0.0, 0.0, 0.0])
             .collect()
     }
 

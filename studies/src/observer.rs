@@ -3,9 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::chain::LegLimits;
-use crate::command::Command;
-use crate::state::State;
+use mpc::{Command, LegLimits, State};
 
 /// Points per step (after its start) at which the closed loop evaluates
 /// the legs, for their extremes between samples.
@@ -67,7 +65,7 @@ pub struct Step<'a> {
 
 /// Watches a closed loop: [`Observer::observe`] is called after every step
 /// with the step and the controller `C` (so an observer can read a
-/// controller's own timings, e.g. [`crate::Mpc::last_step_times`]). The
+/// controller's own timings, e.g. [`mpc::Mpc::last_step_times`]). The
 /// observer decides what to keep: [`crate::Recorder`] keeps every step,
 /// [`crate::Tally`] only counts, a closure `FnMut(&Step)` sees each step,
 /// a pair `(A, B)` is both observers in turn and `None` is none.
@@ -87,7 +85,8 @@ pub struct Step<'a> {
 /// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
 /// # }
 /// # let limits = Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
-/// use mpc::{simulate_with, Mpc, Settings, State, Step};
+/// use mpc::{Mpc, Settings, State};
+/// use studies::{simulate_with, Step};
 /// let chain = Point(limits);
 /// let mut mpc = Mpc::new(&chain, Settings::builder().horizon(20).build().unwrap()).unwrap();
 /// let reference = vec![[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]; 40];

@@ -2,15 +2,13 @@
 
 use std::time::Duration;
 
-use crate::chain::{LegLimits, Limits};
-use crate::command::{FallbackReason, Status};
-use crate::error::Error;
 use crate::integrator;
 use crate::observer::LegStep;
-use crate::percentile::percentile;
-use crate::perception::{Perceived, Perception};
+use crate::perceived::Perceived;
 use crate::simulate::Simulation;
 use crate::smoothness::Smoothness;
+use crate::stats::{pearson, percentile};
+use mpc::{Error, FallbackReason, LegLimits, Limits, Perception, Status};
 
 /// Parameters of the [`Metrics`] computation; build them with
 /// [`MetricsSettings::builder`].
@@ -18,7 +16,7 @@ use crate::smoothness::Smoothness;
 /// # Example
 ///
 /// ```
-/// use mpc::MetricsSettings;
+/// use studies::MetricsSettings;
 /// let m = MetricsSettings::builder().false_rotation_threshold(2f64.to_radians()).build().unwrap();
 /// assert_eq!(m.deadline(), None);
 /// assert!(MetricsSettings::builder().false_rotation_threshold(-1.0).build().is_err());
@@ -69,7 +67,7 @@ impl Default for MetricsSettingsBuilder {
     fn default() -> Self {
         MetricsSettingsBuilder {
             inner: MetricsSettings {
-                false_rotation_threshold: crate::perception::ROTATION_RATE,
+                false_rotation_threshold: mpc::perception::ROTATION_RATE,
                 deadline: None,
                 perception: Perception::default(),
             },
@@ -85,7 +83,7 @@ impl MetricsSettingsBuilder {
         self
     }
     /// Step deadline (`> 0`), or `None` for the step `dt`: pass the MPC's
-    /// [`crate::Settings::deadline`]. Default `None`.
+    /// [`mpc::Settings::deadline`]. Default `None`.
     pub fn deadline(mut self, deadline: Option<Duration>) -> Self {
         self.inner.deadline = deadline;
         self
@@ -123,7 +121,7 @@ impl MetricsSettingsBuilder {
 ///
 /// # Example
 /// ```
-/// assert_eq!(mpc::LEG_NAMES[0], "leg_1");
+/// assert_eq!(crate::LEG_NAMES[0], "leg_1");
 /// ```
 pub const LEG_NAMES: [&str; 6] = ["leg_1", "leg_2", "leg_3", "leg_4", "leg_5", "leg_6"];
 
@@ -146,7 +144,7 @@ pub struct Metrics {
     pub max_leg_use: Option<[f64; 6]>,
     /// Number of (step, DoF or leg, quantity) triples outside a limit:
     /// position on the continuous step trajectory (not for a DoF whose box
-    /// is no limit, [`crate::HexapodLimits::Legs`]), velocity at the step's
+    /// is no limit, [`mpc::HexapodLimits::Legs`]), velocity at the step's
     /// end, commanded acceleration; with a hexapod geometry, leg length and
     /// leg speed over the step (16 points). Leg accelerations are soft
     /// limits of the QP, not counted.
@@ -251,7 +249,7 @@ impl Metrics {
             perceived: {
                 let y: Vec<[f64; 6]> = records.iter().map(|r| r.y).collect();
                 let y_ref: Vec<[f64; 6]> = records.iter().map(|r| r.y_ref).collect();
-                settings.perception.metrics(&y, &y_ref, dt)
+                Perceived::new(&settings.perception, &y, &y_ref, dt)
             },
             solver_iterations_mean: records
                 .iter()
@@ -327,29 +325,23 @@ pub(crate) fn violations(
         .sum()
 }
 
-/// Pearson correlation of `a` and `b` (NaN when either is constant).
-pub(crate) fn pearson(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        sab += (x - ma) * (y - mb);
-        saa += (x - ma) * (x - ma);
-        sbb += (y - mb) * (y - mb);
+impl Simulation {
+    /// Cueing, smoothness and timing metrics of the run, with the default
+    /// [`MetricsSettings`] (false rotation above 3 °/s, deadline `dt`).
+    pub fn metrics(&self) -> Metrics {
+        self.metrics_with(&MetricsSettings::default())
     }
-    if saa == 0.0 || sbb == 0.0 {
-        f64::NAN
-    } else {
-        sab / (saa * sbb).sqrt()
+    /// [`Simulation::metrics`] with the given parameters.
+    pub fn metrics_with(&self, settings: &MetricsSettings) -> Metrics {
+        Metrics::new(self, settings)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::FallbackAction;
     use crate::simulate::Record;
-    use crate::state::State;
+    use mpc::{FallbackAction, State};
 
     /// A one-DoF run at `dt` of `(step time in µs, status, ω error)` rows.
     fn run(dt: f64, rows: &[(u64, Status, [f64; 3])]) -> Simulation {
@@ -467,15 +459,5 @@ mod tests {
             .deadline(Some(Duration::ZERO))
             .build()
             .is_err());
-    }
-
-    /// Pearson correlation of exactly linear data is ±1; constants give NaN.
-    #[test]
-    fn pearson_cases() {
-        let a = [1.0, 2.0, 4.0, 7.0];
-        let b: Vec<f64> = a.iter().map(|x| 3.0 - 2.0 * x).collect();
-        assert!((pearson(&a, &a) - 1.0).abs() < 1e-15);
-        assert!((pearson(&a, &b) + 1.0).abs() < 1e-15);
-        assert!(pearson(&a, &[1.0; 4]).is_nan());
     }
 }

@@ -4,14 +4,12 @@
 
 use std::time::{Duration, Instant};
 
-use crate::chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
-use crate::command::Status;
-use crate::cueing::MotionCueing;
 use crate::integrator;
-use crate::metrics::{Metrics, MetricsSettings};
 use crate::observer::{LegStep, Observer, Step, LEG_SUBSTEPS};
-use crate::state::{State, MAX_DOF};
 use crate::windows::ReferenceWindows;
+use mpc::{
+    Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits, MotionCueing, State, Status, MAX_DOF,
+};
 
 /// One simulated step `k` (time `k·dt`).
 #[derive(Clone, Debug, PartialEq)]
@@ -100,15 +98,6 @@ impl Simulation {
     pub fn final_state(&self) -> &State {
         &self.final_state
     }
-    /// Cueing, smoothness and timing metrics of the run, with the default
-    /// [`MetricsSettings`] (false rotation above 3 °/s, deadline `dt`).
-    pub fn metrics(&self) -> Metrics {
-        self.metrics_with(&MetricsSettings::default())
-    }
-    /// [`Simulation::metrics`] with the given parameters.
-    pub fn metrics_with(&self, settings: &MetricsSettings) -> Metrics {
-        Metrics::new(self, settings)
-    }
 }
 
 /// Runs `cueing` on `plant` from `initial` for `reference.len()` steps and
@@ -131,7 +120,8 @@ impl Simulation {
 /// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
 /// # }
 /// # let limits = Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
-/// use mpc::{simulate, Mpc, Settings, State};
+/// use mpc::{Mpc, Settings, State};
+/// use studies::simulate;
 /// let chain = Point(limits);
 /// let mut mpc = Mpc::new(&chain, Settings::builder().horizon(20).build().unwrap()).unwrap();
 /// let reference = vec![[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]; 40];

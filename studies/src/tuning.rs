@@ -3,7 +3,7 @@
 //! subject to staying inside the workspace by its own filtering.
 //!
 //! *Objective* ([`tracking_cost`]): the tracking terms of the MPC's cost
-//! ([`crate::Weights`], per second) on the closed-loop run, with the errors
+//! ([`mpc::Weights`], per second) on the closed-loop run, with the errors
 //! `e = y − y_ref` at the samples and their rates by first differences,
 //!
 //! ```text
@@ -60,13 +60,9 @@ use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::neldermead::NelderMead;
 use kinematics_gen::{Chain as ChainDef, Stage};
 
-use crate::chain::Chain;
-use crate::error::Error;
 use crate::integrator;
-use crate::settings::Settings;
 use crate::simulate::{simulate, Simulation};
-use crate::state::State;
-use crate::washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
+use mpc::{Chain, Error, Settings, State, Washout, WashoutSettings, WashoutSettingsBuilder};
 
 /// Weight of a constraint excess in the penalised objective (an excess of
 /// 0.1 % of a range costs more than the objective of any run here).
@@ -76,7 +72,7 @@ const PENALTY: f64 = 1e6;
 ///
 /// # Example
 /// ```
-/// use mpc::TuningSettings;
+/// use studies::TuningSettings;
 /// let t = TuningSettings::builder().evaluations(200).build().unwrap();
 /// assert_eq!((t.evaluations(), t.use_limit()), (200, 0.95));
 /// assert!(TuningSettings::builder().use_limit(1.5).build().is_err());
@@ -232,7 +228,8 @@ pub struct Tuning {
 /// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], _: &mut [f64]) { self.eval(q, v, a, y); }
 /// # }
 /// # let limits = Limits { q_min: vec![-1.0], q_max: vec![1.0], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-1.0], qdd_max: vec![1.0] };
-/// use mpc::{simulate, tracking_cost, Mpc, Settings, State};
+/// use mpc::{Mpc, Settings, State};
+/// use studies::{simulate, tracking_cost};
 /// let chain = Still(limits);
 /// let mut mpc = Mpc::new(&chain, Settings::default()).unwrap();
 /// // A constant 1 m/s² that the still chain misses: w_f,x · 1² = 20 per second.
@@ -581,9 +578,10 @@ impl CostFunction for Problem<'_> {
 /// # Example
 /// ```
 /// use kinematics_gen::{Preset, Variant};
-/// use mpc::{presets, tune_washout, Scenario, TuningSettings, WashoutSettings};
+/// use mpc::WashoutSettings;
+/// use studies::{tune_washout, Scenario, TuningSettings};
 /// let def = Preset::Hexapod.chain();
-/// let plant = presets::chain(Preset::Hexapod, Variant::Exact);
+/// let plant = presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
 /// let corner = Scenario::Corner.reference(0.05).unwrap();
 /// let budget = TuningSettings::builder().evaluations(40).build().unwrap();
 /// let t = tune_washout(&def, plant, &[corner.samples()], &WashoutSettings::default(), &budget, &mut |_, _| {})

@@ -35,7 +35,8 @@
 //!   zero on the path; `d(v)` is the first-order lead of the car's
 //!   lateral-acceleration response (see `curvature_lead`).
 
-use crate::reference::{check_dt, sample_count, Reference, ReferenceError, GRAVITY};
+use crate::reference::{check_dt, sample_count, Reference, ReferenceError};
+use mpc::GRAVITY;
 
 /// What a car is asked to drive: a speed profile in time and a path in
 /// arclength, the path starting at the origin heading along +x.
@@ -130,11 +131,11 @@ pub struct Pose {
 /// # Example
 ///
 /// ```
-/// let drive = mpc::Scenario::Corner.simulate(0.01)?;
+/// let drive = studies::Scenario::Corner.simulate(0.01)?;
 /// let end = drive.poses().last().unwrap();
 /// assert!((end.yaw.to_degrees() - 90.0).abs() < 1.0);
 /// assert_eq!(drive.poses().len(), drive.reference().len());
-/// # Ok::<(), mpc::ReferenceError>(())
+/// # Ok::<(), studies::ReferenceError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {

@@ -19,7 +19,8 @@ use std::path::Path;
 use csv::{ErrorKind, Position, ReaderBuilder, StringRecord, Terminator};
 use thiserror::Error;
 
-use crate::reference::{check_dt, sample_count, Reference, ReferenceError, GRAVITY};
+use crate::reference::{check_dt, sample_count, Reference, ReferenceError};
+use mpc::GRAVITY;
 
 /// Column names of the CSV format, time first, in the order the writer uses.
 const COLUMNS: [&str; 7] = ["t", "f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"];
@@ -244,7 +245,7 @@ fn quoted<T: Display>(names: &[T]) -> String {
 /// std::fs::write(&file, "t,f_x,f_y,f_z,omega_x,omega_y,omega_z\n\
 ///                        0,0,0,9.81,0,0,0\n\
 ///                        1,-4,0,9.81,0,0,0\n")?;
-/// let reference = mpc::read_reference_csv(&file, 0.25)?;
+/// let reference = studies::read_reference_csv(&file, 0.25)?;
 /// assert_eq!(reference.len(), 5);
 /// assert_eq!(reference.samples()[2][0], -2.0);
 /// # std::fs::remove_dir_all(&dir)?;
@@ -270,7 +271,7 @@ pub fn read_reference_csv(
 ///
 /// ```
 /// let text = "t,f_x,f_y,f_z,omega_x,omega_y,omega_z\n0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n";
-/// let err = mpc::read_reference(text.as_bytes(), "log.csv", 0.01).unwrap_err();
+/// let err = studies::read_reference(text.as_bytes(), "log.csv", 0.01).unwrap_err();
 /// assert!(err.to_string().starts_with(
 ///     "log.csv:2-3: column `f_z`: f_z looks like acceleration without gravity"
 /// ));
@@ -384,10 +385,10 @@ pub fn read_reference(
 /// # Example
 ///
 /// ```
-/// let reference = mpc::Scenario::Braking.reference(0.01)?;
+/// let reference = studies::Scenario::Braking.reference(0.01)?;
 /// let mut csv = Vec::new();
-/// mpc::write_reference_csv(&reference, &mut csv)?;
-/// assert_eq!(mpc::read_reference(&csv[..], "braking.csv", 0.01)?, reference);
+/// studies::write_reference_csv(&reference, &mut csv)?;
+/// assert_eq!(crate::read_reference(&csv[..], "braking.csv", 0.01)?, reference);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn write_reference_csv(reference: &Reference, writer: impl Write) -> io::Result<()> {

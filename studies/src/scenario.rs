@@ -5,8 +5,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use strum::{Display, EnumString, IntoStaticStr, VariantArray, VariantNames};
 use thiserror::Error;
 
-use crate::reference::{Reference, ReferenceError, GRAVITY};
+use crate::reference::{Reference, ReferenceError};
 use crate::vehicle::{simulate, Course, Trajectory};
+use mpc::GRAVITY;
 
 /// A built-in drive whose motion at the driver's head is a cueing reference.
 ///
@@ -45,7 +46,7 @@ use crate::vehicle::{simulate, Course, Trajectory};
 /// # Example
 ///
 /// ```
-/// use mpc::Scenario;
+/// use studies::Scenario;
 ///
 /// let scenario: Scenario = "lane-change".parse()?;
 /// let reference = scenario.reference(0.01)?;

@@ -75,7 +75,7 @@ fn mean_square(x: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::Status;
+    use mpc::Status;
     use std::f64::consts::PI;
     use std::time::Duration;
 

@@ -1,7 +1,7 @@
-"""Writes sosfiltfilt.txt, the fixture of mpc/src/highpass.rs: scipy's
+"""Writes sosfiltfilt.txt, the fixture of studies/src/highpass.rs: scipy's
 zero-phase Butterworth high-pass on fixed signals.
 
-    python3 mpc/tests/data/sosfiltfilt.py > mpc/tests/data/sosfiltfilt.txt
+    python3 studies/tests/data/sosfiltfilt.py > studies/tests/data/sosfiltfilt.txt
 
 Each case is a line `case <dt> <cutoff_hz> <samples>`, the design's
 second-order sections (`sos b0 b1 b2 a0 a1 a2`), then one `x y` line per

@@ -1,4 +1,5 @@
-//! The one percentile definition of the project: nearest rank.
+//! Statistics of a sample: the one percentile definition of the project
+//! (nearest rank), and the Pearson correlation.
 
 /// The `p`-quantile (`0 ≤ p ≤ 1`; the 99th percentile is `p = 0.99`) of an
 /// ascending sample by nearest rank: the smallest sample value such that at
@@ -17,10 +18,10 @@
 ///
 /// ```
 /// let ms = [1, 2, 3, 4, 5, 6, 7, 8, 9, 100];
-/// assert_eq!(mpc::percentile(&ms, 0.5), Some(5));
-/// assert_eq!(mpc::percentile(&ms, 0.9), Some(9));
-/// assert_eq!(mpc::percentile(&ms, 0.99), Some(100));
-/// assert_eq!(mpc::percentile::<f64>(&[], 0.5), None);
+/// assert_eq!(studies::percentile(&ms, 0.5), Some(5));
+/// assert_eq!(studies::percentile(&ms, 0.9), Some(9));
+/// assert_eq!(studies::percentile(&ms, 0.99), Some(100));
+/// assert_eq!(studies::percentile::<f64>(&[], 0.5), None);
 /// ```
 pub fn percentile<T: Copy + PartialOrd>(sorted: &[T], p: f64) -> Option<T> {
     assert!((0.0..=1.0).contains(&p), "percentile {p} is outside [0, 1]");
@@ -30,6 +31,23 @@ pub fn percentile<T: Copy + PartialOrd>(sorted: &[T], p: f64) -> Option<T> {
     );
     let rank = (p * sorted.len() as f64 - 1e-9).ceil().max(1.0) as usize;
     sorted.get(rank - 1).copied()
+}
+
+/// Pearson correlation of `a` and `b` (NaN when either is constant).
+pub(crate) fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    if saa == 0.0 || sbb == 0.0 {
+        f64::NAN
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
 }
 
 #[cfg(test)]
@@ -67,5 +85,15 @@ mod tests {
     #[should_panic(expected = "outside [0, 1]")]
     fn rejects_percent_scale() {
         percentile(&[1.0, 2.0], 99.0);
+    }
+
+    /// Pearson correlation of exactly linear data is ±1; constants give NaN.
+    #[test]
+    fn pearson_cases() {
+        let a = [1.0, 2.0, 4.0, 7.0];
+        let b: Vec<f64> = a.iter().map(|x| 3.0 - 2.0 * x).collect();
+        assert!((pearson(&a, &a) - 1.0).abs() < 1e-15);
+        assert!((pearson(&a, &b) + 1.0).abs() < 1e-15);
+        assert!(pearson(&a, &[1.0; 4]).is_nan());
     }
 }

@@ -2,7 +2,7 @@
 //! checked against an independent route (finite differences of the head's
 //! position and attitude along the simulated trajectory).
 
-use mpc::{Pose, Scenario, Trajectory};
+use studies::{Pose, Scenario, Trajectory};
 
 const G: f64 = 9.81;
 

@@ -3,11 +3,11 @@
 
 use std::time::Duration;
 
-use crate::chain::{Chain, LegLimits, Limits};
 use crate::metrics::{leg_violations, missed, solver_failed, violations};
 use crate::observer::{Observer, Step};
-use crate::percentile::percentile;
 use crate::simulate::boxed_dofs;
+use crate::stats::percentile;
+use mpc::{Chain, LegLimits, Limits};
 
 /// Counts what [`crate::Metrics`] counts (fallbacks, solver failures,
 /// deadline misses, limit violations) and keeps the step times, since it
@@ -30,7 +30,8 @@ use crate::simulate::boxed_dofs;
 /// #     fn eval_with_jacobian(&self, q: &[f64], v: &[f64], a: &[f64], y: &mut [f64; 6], j: &mut [f64]) { self.eval(q, v, a, y); j[0] = 1.0; }
 /// # }
 /// # let limits = Limits { q_min: vec![-0.5], q_max: vec![0.5], qd_min: vec![-1.0], qd_max: vec![1.0], qdd_min: vec![-5.0], qdd_max: vec![5.0] };
-/// use mpc::{simulate_with, Mpc, Repeated, Settings, State, Tally};
+/// use mpc::{Mpc, Settings, State};
+/// use studies::{simulate_with, Repeated, Tally};
 /// let chain = Point(limits);
 /// let settings = Settings::builder().horizon(20).build().unwrap();
 /// let mut mpc = Mpc::new(&chain, settings.clone()).unwrap();

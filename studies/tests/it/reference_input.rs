@@ -2,7 +2,7 @@
 //! its line and column, good files resample exactly, and the writer's
 //! output reads back bit for bit.
 
-use mpc::{
+use studies::{
     read_reference, read_reference_csv, write_reference_csv, Reference, ReferenceInputError,
     Scenario,
 };

@@ -1,0 +1,5 @@
+//! cuegen-studies' integration tests: one module per capability, all in
+//! one test binary (see docs/ARCHITECTURE.md, "Where to add").
+
+mod reference_input;
+mod scenarios;
