@@ -3,7 +3,8 @@
 //! on the presets (hexapod without legs, Sapphire Space with leg rows).
 
 use kinematics_gen::{Preset, Variant};
-use mpc::{CueObjective, Mode, Scenario, Settings, Solver, State};
+use mpc::{CueObjective, Mode, Settings, Solver, State};
+use studies::Scenario;
 
 /// From neutral and from a moving state, the first command of both
 /// solvers agrees to 1e-4 of each DoF's acceleration range: every preset,
@@ -36,7 +37,8 @@ fn first_commands_agree() {
                 .unwrap()
         };
         let label = format!("{preset} {mode:?} {objective:?} dt {dt}");
-        let chain = mpc::presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let n = chain.dof();
         let reference = Scenario::Braking.reference(dt).unwrap();
         let window: Vec<[f64; 6]> = reference.samples()[(1.5 / dt) as usize..].to_vec();
@@ -100,7 +102,8 @@ fn closed_loop_matches_clarabel() {
             objective,
             tolerance,
         } = case;
-        let chain = mpc::presets::chain(preset, Variant::Exact);
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let run = |solver| {
             let mut s = Settings::builder().solver(solver).objective(objective);
             if let Some(tol) = tolerance {
@@ -110,14 +113,14 @@ fn closed_loop_matches_clarabel() {
             let reference = scenario.reference(s.dt()).unwrap();
             let mut controller = mpc::Mpc::new(chain, s).unwrap();
             let initial = State::neutral(chain.dof()).unwrap();
-            mpc::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
+            studies::simulate(chain, &mut controller, reference.samples(), &initial).metrics()
         };
         let (c, r) = (run(Solver::Clarabel), run(Solver::Riccati));
         for m in [&c, &r] {
             assert_eq!(m.fallbacks, 0, "{preset} {scenario} {objective:?}");
             assert_eq!(m.limit_violations, 0, "{preset} {scenario} {objective:?}");
         }
-        let f_rmse = |m: &mpc::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
+        let f_rmse = |m: &studies::Metrics| m.rmse[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
         let (fc, fr) = (f_rmse(&c), f_rmse(&r));
         assert!(
             (fr - fc).abs() <= 0.01 * fc,
