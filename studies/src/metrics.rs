@@ -121,7 +121,7 @@ impl MetricsSettingsBuilder {
 ///
 /// # Example
 /// ```
-/// assert_eq!(crate::LEG_NAMES[0], "leg_1");
+/// assert_eq!(studies::LEG_NAMES[0], "leg_1");
 /// ```
 pub const LEG_NAMES: [&str; 6] = ["leg_1", "leg_2", "leg_3", "leg_4", "leg_5", "leg_6"];
 

@@ -388,7 +388,7 @@ pub fn read_reference(
 /// let reference = studies::Scenario::Braking.reference(0.01)?;
 /// let mut csv = Vec::new();
 /// studies::write_reference_csv(&reference, &mut csv)?;
-/// assert_eq!(crate::read_reference(&csv[..], "braking.csv", 0.01)?, reference);
+/// assert_eq!(studies::read_reference(&csv[..], "braking.csv", 0.01)?, reference);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn write_reference_csv(reference: &Reference, writer: impl Write) -> io::Result<()> {
