@@ -1,47 +1,14 @@
 //! The chain hot path allocates nothing: generated code (through
 //! their `cuegen_runtime::Chain` implementations) and tape chains, after
 //! set-up.
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use kinematics_gen::{Preset, TapeChain, Variant};
 
-/// Counts the allocations (and reallocations) of the current thread, so
-/// that the tests running beside it in this binary are not counted.
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn note() {
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-// SAFETY: forwards to `System`; the counter is a const-initialised
-// thread-local `Cell`, which itself never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 
 /// Allocations made by `f` on this thread.
 fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
+    testkit::allocations(f).0
 }
 
 #[test]

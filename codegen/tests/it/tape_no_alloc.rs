@@ -2,39 +2,10 @@
 //! tallies the allocations of the current thread (so tests running in
 //! other threads do not interfere).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use codegen::{Function, Graph, JacobianMode};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to `System`; the counter is a const-initialised
-// thread-local `Cell`, which itself never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 
 #[test]
 fn eval_does_not_allocate() {
@@ -59,17 +30,15 @@ fn eval_does_not_allocate() {
     let mut output = vec![0.0; tape.n_outputs()];
     let mut short = [0.0; 1];
 
-    let before = allocations();
-    for k in 0..100 {
-        let x = [input[0] + 0.01 * f64::from(k), input[1], input[2]];
-        tape.eval(&x, &mut output).unwrap();
-        assert!(tape.eval(&x, &mut short).is_err());
-    }
-    let after = allocations();
-    assert_eq!(after - before, 0);
+    let (count, ()) = testkit::allocations(|| {
+        for k in 0..100 {
+            let x = [input[0] + 0.01 * f64::from(k), input[1], input[2]];
+            tape.eval(&x, &mut output).unwrap();
+            assert!(tape.eval(&x, &mut short).is_err());
+        }
+    });
+    assert_eq!(count, 0);
     assert!(output.iter().all(|v| v.is_finite()));
     // The counter works.
-    let v = vec![1.0];
-    assert_eq!(allocations(), after + 1);
-    drop(v);
+    assert_eq!(testkit::allocations(|| vec![1.0]).0, 1);
 }

@@ -19,53 +19,12 @@ use common::{advance, Hexapod, G, REST};
 use mpc::{
     CueObjective, Mode, MotionCueing, Mpc, Settings, State, Status, Washout, WashoutSettings,
 };
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use testkit::allocations;
 
-/// Counts allocations (and reallocations) made on the current thread while
-/// counting is on; other test threads are not counted.
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-fn note() {
-    if COUNTING.with(Cell::get) {
-        COUNT.with(|c| c.set(c.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
+/// Counts the allocations of this test binary's threads (the shared
+/// test support of every no-allocation test).
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn allocations<T>(f: impl FnOnce() -> T) -> (usize, T) {
-    COUNT.with(|c| c.set(0));
-    COUNTING.with(|c| c.set(true));
-    let out = f();
-    COUNTING.with(|c| c.set(false));
-    (COUNT.with(Cell::get), out)
-}
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 
 /// Allocations of the first and of a later `solve()` of a small QP with
 /// the MPC's solver settings (presolve off, zeros kept, no printing).
