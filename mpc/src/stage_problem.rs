@@ -408,8 +408,9 @@ impl StageProblem {
         Ok(problem)
     }
 
-    /// The rows whose values never change: input boxes, state bounds, the
-    /// DoFs' terminal conditions.
+    /// The values that never change: input boxes, state bounds, the
+    /// vestibular states' own dynamics and bands' rows, the DoFs' terminal
+    /// conditions.
     fn write_fixed_rows(&mut self) {
         let n = self.n;
         for (r, &id) in self.input_rows.iter().enumerate() {
@@ -431,6 +432,14 @@ impl StageProblem {
             (*lo, *hi) = (b.qd.0 / sqd, b.qd.1 / sqd);
         }
         if let Some(v) = &self.perceived {
+            for k in 0..self.durations.len() {
+                let (f, _) = self.qp.dynamics_mut(k);
+                for (slot, entry) in f[v.first..].iter_mut().zip(&v.entries) {
+                    if let VestibularEntry::State { c, s, j } = *entry {
+                        *slot = v.stages[k][c].ad[s * v.rows.stage(k, c).n + j];
+                    }
+                }
+            }
             for (i, &id) in v.bands.iter().enumerate() {
                 let (a, _, _) = self.qp.row_mut(id);
                 a.copy_from_slice(&v.stages[i / CHANNELS][i % CHANNELS].out[..a.len()]);
@@ -462,19 +471,16 @@ impl StageProblem {
         self.qp.x0_mut()[3 * n..].copy_from_slice(v.rows.driver());
         for k in 0..self.durations.len() {
             let (f, b) = self.qp.dynamics_mut(k);
+            // The `Ad'` entries are fixed (`write_fixed_rows`); the output
+            // enters each channel's first state only.
             for (slot, entry) in f[v.first..].iter_mut().zip(&v.entries) {
-                *slot = match *entry {
-                    VestibularEntry::State { c, s, j } => {
-                        v.stages[k][c].ad[s * v.rows.stage(k, c).n + j]
-                    }
-                    VestibularEntry::Output { c, e } => v.stages[k][c].beta * self.jac[k * nnz + e],
-                };
+                if let VestibularEntry::Output { c, e } = *entry {
+                    *slot = v.stages[k][c].beta * self.jac[k * nnz + e];
+                }
             }
             for c in 0..CHANNELS {
                 let y = self.offsets[k][c] - v.rows.input_offset(c);
-                let states = &mut b[3 * n + OFFSET[c]..3 * n + OFFSET[c + 1]];
-                states.fill(0.0);
-                states[0] = v.stages[k][c].beta * y;
+                b[3 * n + OFFSET[c]] = v.stages[k][c].beta * y;
             }
         }
         let (qp, durations) = (&mut self.qp, &self.durations);
