@@ -94,11 +94,19 @@ pub fn solve_lower_rows(l: &[f64], n: usize, m: &mut [f64], cols: usize) {
 /// `P ← P − MᵀM` on the upper triangle of `P` (`cols × cols`, column
 /// `j` at `j·cols`, rows `0..=j` read), for `M` by rows of length
 /// `cols`; then the lower triangle mirrored from it, so that `P` is whole.
+///
+/// By blocks of [`GRAM_ROWS`] × [`GRAM_COLS`] entries of `P`, each summed
+/// over `M`'s rows in registers and subtracted once, so that every
+/// element of `M` loaded serves several products (`benches/kernels.rs`
+/// times it against faer's triangular `matmul`).
 pub fn subtract_gram_upper(m: &[f64], cols: usize, p: &mut [f64]) {
-    for (j, col) in p.chunks_exact_mut(cols).enumerate() {
-        for row in m.chunks_exact(cols) {
-            axpy(-row[j], &row[..=j], &mut col[..=j]);
-        }
+    let mut j = 0;
+    while j + GRAM_COLS <= cols {
+        gram_block::<GRAM_COLS>(m, cols, j, p);
+        j += GRAM_COLS;
+    }
+    for jj in j..cols {
+        gram_block::<1>(m, cols, jj, p);
     }
     for j in 0..cols {
         for i in j + 1..cols {
@@ -107,18 +115,44 @@ pub fn subtract_gram_upper(m: &[f64], cols: usize, p: &mut [f64]) {
     }
 }
 
-/// `a ← a + s·v vᵀ` on the entries `idx` of the `ld × ld` matrix `a`
-/// (both triangles), with `v` dense.
-pub fn rank1_on(a: &mut [f64], ld: usize, idx: &[usize], v: &[f64], s: f64) {
-    for &j in idx {
-        let sj = s * v[j];
-        if sj == 0.0 {
-            continue;
+/// Rows and columns of a block of [`subtract_gram_upper`].
+const GRAM_ROWS: usize = 4;
+const GRAM_COLS: usize = 4;
+
+/// Columns `j..j + W` of `P ← P − MᵀM`, rows `0..=j + W − 1` (each
+/// column to its diagonal).
+fn gram_block<const W: usize>(m: &[f64], cols: usize, j: usize, p: &mut [f64]) {
+    let top = j + W;
+    let mut i = 0;
+    while i < top {
+        let mut acc = [[0.0; GRAM_ROWS]; W];
+        let height = GRAM_ROWS.min(cols - i);
+        if height == GRAM_ROWS {
+            for row in m.chunks_exact(cols) {
+                let x: &[f64; GRAM_ROWS] = row[i..i + GRAM_ROWS].try_into().expect("a block");
+                let y: &[f64; W] = row[j..j + W].try_into().expect("a block");
+                for c in 0..W {
+                    for q in 0..GRAM_ROWS {
+                        acc[c][q] += x[q] * y[c];
+                    }
+                }
+            }
+        } else {
+            for row in m.chunks_exact(cols) {
+                for c in 0..W {
+                    for q in 0..height {
+                        acc[c][q] += row[i + q] * row[j + c];
+                    }
+                }
+            }
         }
-        let col = &mut a[j * ld..j * ld + ld];
-        for &i in idx {
-            col[i] += sj * v[i];
+        for c in 0..W {
+            let col = &mut p[(j + c) * cols..(j + c + 1) * cols];
+            for q in 0..height.min((j + c + 1).saturating_sub(i)) {
+                col[i + q] -= acc[c][q];
+            }
         }
+        i += GRAM_ROWS;
     }
 }
 
@@ -161,5 +195,35 @@ mod tests {
         let mut indefinite = a.clone();
         indefinite[0] = -1.0;
         assert!(!cholesky(&mut indefinite, n, n, 0.0));
+    }
+
+    /// The blocked `P − MᵀM` equals the plain triple loop at the stage
+    /// sizes (and odd ones that leave partial blocks), both triangles.
+    #[test]
+    fn gram_matches_plain_products() {
+        for (rows, cols) in [(1, 1), (3, 5), (6, 18), (9, 27), (9, 42), (4, 7)] {
+            let m: Vec<f64> = (0..rows * cols)
+                .map(|i| ((i * 29 % 13) as f64 - 6.0) / 5.0)
+                .collect();
+            let p0: Vec<f64> = (0..cols * cols)
+                .map(|i| {
+                    let (r, c) = (i % cols, i / cols);
+                    ((r.min(c) * 7 + r.max(c) * 3) % 17) as f64 / 4.0
+                })
+                .collect();
+            let mut p = p0.clone();
+            subtract_gram_upper(&m, cols, &mut p);
+            for c in 0..cols {
+                for r in 0..cols {
+                    let g: f64 = (0..rows).map(|a| m[a * cols + r] * m[a * cols + c]).sum();
+                    let want = p0[c * cols + r] - g;
+                    let got = p[c * cols + r];
+                    assert!(
+                        (got - want).abs() < 1e-12,
+                        "{rows}x{cols} ({r}, {c}): {got} {want}"
+                    );
+                }
+            }
+        }
     }
 }

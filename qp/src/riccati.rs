@@ -165,6 +165,8 @@ pub struct RiccatiSolver {
     quad_first: Vec<usize>,
     // Newton system.
     gamma: Vec<f64>,
+    /// `1/t` of the iterate, so that each slack is divided by once.
+    inv_t: Vec<f64>,
     rc: Vec<f64>,
     /// `(λ rp − rc)/t`: the right-hand side's share of each inequality.
     rhs: Vec<f64>,
@@ -303,6 +305,7 @@ impl RiccatiSolver {
             row_first,
             quad_first,
             gamma: vec![0.0; m],
+            inv_t: vec![0.0; m],
             rc: vec![0.0; m],
             rhs: vec![0.0; m],
             hbar: vec![0.0; stages * nz * nz],
@@ -635,7 +638,7 @@ impl RiccatiSolver {
             let rd = &mut self.rd_z[k * nz..(k + 1) * nz];
             for (i, col) in s.hessian.chunks_exact(nz).enumerate() {
                 // `H` is symmetric: row `i` is column `i`.
-                let hz: f64 = col.iter().zip(zk).map(|(a, b)| a * b).sum();
+                let hz = dense::dot(col, zk);
                 rd[i] = hz + s.gradient[i];
                 objective += (0.5 * hz + s.gradient[i]) * zk[i];
                 scale = scale.max(hz.abs()).max(s.gradient[i].abs());
@@ -691,7 +694,7 @@ impl RiccatiSolver {
                 zeta_res = zeta_res.max(self.rd_zeta[si.zeta + j].abs() / p.max(1.0));
             }
         }
-        let gap: f64 = self.lambda.iter().zip(&self.t).map(|(l, t)| l * t).sum();
+        let gap = dense::dot(&self.lambda, &self.t);
         let mu = gap / self.t.len().max(1) as f64;
         (res_p, (res_d / scale).max(zeta_res), gap, mu)
     }
@@ -702,22 +705,26 @@ impl RiccatiSolver {
     fn factorise(&mut self, qp: &StageQp) -> bool {
         let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
         for i in 0..self.t.len() {
-            self.gamma[i] = self.lambda[i] / self.t[i];
+            self.inv_t[i] = 1.0 / self.t[i];
+            self.gamma[i] = self.lambda[i] * self.inv_t[i];
         }
         for (k, s) in qp.stages.iter().enumerate() {
+            // `H̄` on its upper triangle (rows `≤` column), all that the
+            // recursion reads.
             let h = &mut self.hbar[k * nz * nz..(k + 1) * nz * nz];
-            h.copy_from_slice(&s.hessian);
+            for (j, (col, from)) in h
+                .chunks_exact_mut(nz)
+                .zip(s.hessian.chunks_exact(nz))
+                .enumerate()
+            {
+                col[..=j].copy_from_slice(&from[..=j]);
+            }
             let si = &self.index[k];
             for (r, row) in s.rows.iter().enumerate() {
                 let g = side_sum(&self.gamma, si, r);
                 if g != 0.0 && row.slack.is_none() {
                     let (idx, val) = (&s.index[row.a.range()], &s.value[row.a.range()]);
-                    for (&a, &va) in idx.iter().zip(val) {
-                        let col = &mut h[a * nz..(a + 1) * nz];
-                        for (&b, &vb) in idx.iter().zip(val) {
-                            col[b] += g * va * vb;
-                        }
-                    }
+                    add_square_upper(h, nz, idx.len(), |p| (idx[p], val[p]), g);
                 }
             }
             for (qi, q) in s.quads.iter().enumerate() {
@@ -725,11 +732,7 @@ impl RiccatiSolver {
                 let (l, g) = (self.lambda[p], self.gamma[p]);
                 let w = self.quad_w[self.quad_first[k] + qi];
                 let (vi, vv) = (&s.index[q.v.range()], &s.value[q.v.range()]);
-                for (&a, &va) in vi.iter().zip(vv) {
-                    for (&b, &vb) in vi.iter().zip(vv) {
-                        h[a * nz + b] += 2.0 * l * va * vb;
-                    }
-                }
+                add_square_upper(h, nz, vi.len(), |p| (vi[p], vv[p]), 2.0 * l);
                 if q.slack.is_none() {
                     quad_gradient(
                         s,
@@ -739,7 +742,8 @@ impl RiccatiSolver {
                         &mut self.touched,
                         &mut self.mark,
                     );
-                    dense::rank1_on(h, nz, &self.touched, &self.scratch, g);
+                    let (touched, v) = (&self.touched, &self.scratch);
+                    add_square_upper(h, nz, touched.len(), |p| (touched[p], v[touched[p]]), g);
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
                 }
             }
@@ -810,13 +814,20 @@ impl RiccatiSolver {
                     for m in &self.members {
                         let (gu, gl) = m.gamma;
                         let va = &self.arena[m.start..m.start + m.len];
-                        add_outer(h, nz, va, va, gu + gl);
+                        add_square_upper(h, nz, va.len(), |p| va[p], gu + gl);
                         for &(i, v) in va {
                             self.scratch[i] += m.coupling * v;
                             touch(i, &mut self.touched, &mut self.mark);
                         }
                     }
-                    dense::rank1_on(h, nz, &self.touched, &self.scratch, -1.0 / pivot);
+                    let (touched, v) = (&self.touched, &self.scratch);
+                    add_square_upper(
+                        h,
+                        nz,
+                        touched.len(),
+                        |p| (touched[p], v[touched[p]]),
+                        -1.0 / pivot,
+                    );
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
                     continue;
                 }
@@ -832,12 +843,11 @@ impl RiccatiSolver {
                     let (gu, gl) = ma.gamma;
                     let own = ((gu + gl) * rest + 4.0 * ma.c * ma.c * gu * gl) / pivot;
                     let va = &self.arena[ma.start..ma.start + ma.len];
-                    add_outer(h, nz, va, va, own);
+                    add_square_upper(h, nz, va.len(), |p| va[p], own);
                     for mb in &self.members[a + 1..] {
                         let vb = &self.arena[mb.start..mb.start + mb.len];
                         let cross = -ma.coupling * mb.coupling / pivot;
-                        add_outer(h, nz, va, vb, cross);
-                        add_outer(h, nz, vb, va, cross);
+                        add_symmetric_upper(h, nz, va, vb, cross);
                     }
                 }
             }
@@ -848,8 +858,9 @@ impl RiccatiSolver {
             if k == self.horizon {
                 let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
                 for j in 0..nx {
-                    for i in 0..nx {
+                    for i in 0..=j {
                         p[j * nx + i] = h[(nu + j) * nz + nu + i];
+                        p[i * nx + j] = p[j * nx + i];
                     }
                 }
                 continue;
@@ -924,7 +935,7 @@ impl RiccatiSolver {
     fn newton(&mut self, qp: &StageQp) {
         let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
         for i in 0..self.t.len() {
-            self.rhs[i] = (self.lambda[i] * self.rp[i] - self.rc[i]) / self.t[i];
+            self.rhs[i] = (self.lambda[i] * self.rp[i] - self.rc[i]) * self.inv_t[i];
         }
         // Gradient of every stage, slacks eliminated.
         for (k, s) in qp.stages.iter().enumerate() {
@@ -1015,8 +1026,7 @@ impl RiccatiSolver {
                 let dx = &self.dz[k * nz + nu..(k + 1) * nz];
                 let pi = &mut self.pi_new[k * nx..(k + 1) * nx];
                 for (i, (out, col)) in pi.iter_mut().zip(p.chunks_exact(nx)).enumerate() {
-                    *out = col.iter().zip(dx).map(|(a, b)| a * b).sum::<f64>()
-                        + self.cost_grad[k * nx + i];
+                    *out = dense::dot(col, dx) + self.cost_grad[k * nx + i];
                 }
             }
         }
@@ -1039,7 +1049,7 @@ impl RiccatiSolver {
             let mut set = |i: usize, grad_step: f64| {
                 let p = si.first + i;
                 self.dt[p] = -self.rp[p] - grad_step;
-                self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) / self.t[p];
+                self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) * self.inv_t[p];
             };
             for (r, row) in s.rows.iter().enumerate() {
                 let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
@@ -1067,13 +1077,14 @@ impl RiccatiSolver {
     /// The largest step in `(0, 1]` that keeps `t` and `λ` positive,
     /// times [`STEP_FRACTION`].
     fn step_length(&self) -> f64 {
+        // A ratio is divided out only where it shortens the step.
         let mut alpha: f64 = 1.0;
         for i in 0..self.t.len() {
-            if self.dt[i] < 0.0 {
-                alpha = alpha.min(-self.t[i] / self.dt[i]);
+            if self.t[i] + alpha * self.dt[i] < 0.0 {
+                alpha = -self.t[i] / self.dt[i];
             }
-            if self.dlambda[i] < 0.0 {
-                alpha = alpha.min(-self.lambda[i] / self.dlambda[i]);
+            if self.lambda[i] + alpha * self.dlambda[i] < 0.0 {
+                alpha = -self.lambda[i] / self.dlambda[i];
             }
         }
         (STEP_FRACTION * alpha).min(1.0)
@@ -1142,16 +1153,48 @@ struct Member {
     coupling: f64,
 }
 
-/// `h ← h + s·a bᵀ` for sparse `a`, `b` (`h` column-major, `ld × ld`).
-fn add_outer(h: &mut [f64], ld: usize, a: &[(usize, f64)], b: &[(usize, f64)], s: f64) {
+/// `h ← h + s·a aᵀ` on the upper triangle of `h` (column-major,
+/// `ld × ld`) for the sparse `a` with entries `entry(0..len)` (index,
+/// value): each pair of entries once, into entry `(min, max)` (twice if
+/// a pattern repeats an index).
+fn add_square_upper(
+    h: &mut [f64],
+    ld: usize,
+    len: usize,
+    entry: impl Fn(usize) -> (usize, f64),
+    s: f64,
+) {
+    if s == 0.0 {
+        return;
+    }
+    for p in 0..len {
+        let (i, ai) = entry(p);
+        let sa = s * ai;
+        h[i * ld + i] += sa * ai;
+        for q in p + 1..len {
+            let (j, aj) = entry(q);
+            let v = sa * aj;
+            h[i.max(j) * ld + i.min(j)] += if i == j { 2.0 * v } else { v };
+        }
+    }
+}
+
+/// `h ← h + s·(a bᵀ + b aᵀ)` on the upper triangle of `h` for sparse `a`,
+/// `b`: each product `a_i b_j` goes to entry `(min, max)` of `(i, j)`,
+/// twice on the diagonal.
+fn add_symmetric_upper(h: &mut [f64], ld: usize, a: &[(usize, f64)], b: &[(usize, f64)], s: f64) {
     if s == 0.0 {
         return;
     }
     for &(j, bj) in b {
-        let col = &mut h[j * ld..(j + 1) * ld];
         let sb = s * bj;
         for &(i, ai) in a {
-            col[i] += sb * ai;
+            let v = sb * ai;
+            match i.cmp(&j) {
+                std::cmp::Ordering::Less => h[j * ld + i] += v,
+                std::cmp::Ordering::Greater => h[i * ld + j] += v,
+                std::cmp::Ordering::Equal => h[j * ld + j] += 2.0 * v,
+            }
         }
     }
 }
@@ -1341,8 +1384,18 @@ mod tests {
             if k < m {
                 rows.push(b.row(k, &[0], None));
                 rows.push(b.row(k, &[1], None));
+                // A pattern that repeats an index.
+                rows.push(b.row(k, &[0, nu + 2, 0], None));
             }
             if k > 0 {
+                // A group larger than `PAIRWISE_MEMBERS` (eliminated by
+                // one rank-1 update), one member repeating an index.
+                let eta = b.slack(k, 80.0);
+                for r in 0..PAIRWISE_MEMBERS + 1 {
+                    let pattern = [nu + r % nx, nu + (r + 2) % nx, nu + r % nx];
+                    let c = 0.2 + 0.1 * r as f64;
+                    rows.push(b.row(k, &pattern[..if r == 0 { 3 } else { 2 }], Some((eta, c))));
+                }
                 let xi = b.slack(k, 50.0);
                 rows.push(b.row(k, &[nu, nu + 1, nu + n], Some((xi, 0.5))));
                 rows.push(b.row(k, &[nu + n + 1, 1 + 2 * n], Some((xi, 0.3))));
@@ -1526,7 +1579,39 @@ mod tests {
                 }
             }
         }
-        let sol = dense_solve(kkt, rhs);
+        // The dense solve, with one step of iterative refinement (its own
+        // backward error is far above the structured step's).
+        let mut sol = dense_solve(kkt.clone(), rhs.clone());
+        let residual: Vec<f64> = (0..dim)
+            .map(|i| rhs[i] - (0..dim).map(|j| kkt[i * dim + j] * sol[j]).sum::<f64>())
+            .collect();
+        for (x, d) in sol.iter_mut().zip(dense_solve(kkt.clone(), residual)) {
+            *x += d;
+        }
+        // The structured step in the dense layout, and its residual in the
+        // dense system.
+        let mut ours = vec![0.0; dim];
+        for k in 0..=m {
+            for i in 0..nz {
+                if var[k][i] != usize::MAX {
+                    ours[var[k][i]] = s.dz[k * nz + i];
+                }
+            }
+            if k > 0 {
+                ours[nv + (k - 1) * nx..nv + k * nx]
+                    .copy_from_slice(&s.pi_new[k * nx..(k + 1) * nx]);
+            }
+        }
+        ours[zeta0..nv].copy_from_slice(&s.dzeta);
+        // Componentwise (Oettli-Prager) backward error.
+        let backward = |x: &[f64]| {
+            (0..dim).fold(0.0_f64, |w, i| {
+                let row = &kkt[i * dim..(i + 1) * dim];
+                let kx: f64 = row.iter().zip(x).map(|(a, b)| a * b).sum();
+                let scale: f64 = row.iter().zip(x).map(|(a, b)| (a * b).abs()).sum::<f64>();
+                w.max((kx - rhs[i]).abs() / (scale + rhs[i].abs()))
+            })
+        };
         let mut worst: f64 = 0.0;
         for k in 0..=m {
             for i in 0..nz {
@@ -1543,7 +1628,13 @@ mod tests {
         for j in 0..s.zeta.len() {
             worst = worst.max((sol[zeta0 + j] - s.dzeta[j]).abs());
         }
-        assert!(worst < 1e-9, "structured vs dense KKT step: {worst:e}");
+        // The multipliers reach 2.5e3 and `Γ` 1.8e5 at this iterate.
+        assert!(worst < 1e-10, "structured vs dense KKT step: {worst:e}");
+        let ours = backward(&ours);
+        assert!(
+            ours < 1e-14,
+            "backward error of the structured step: {ours:e}"
+        );
     }
 
     /// The small QP solves.
