@@ -159,9 +159,6 @@ pub struct RiccatiSolver {
     rdyn: Vec<f64>,
     /// Quadratic rows' `vᵀz + v0` (flat per stage like the quads).
     quad_w: Vec<f64>,
-    /// Rows' `aᵀz` (flat over the stages' rows).
-    row_az: Vec<f64>,
-    row_first: Vec<usize>,
     quad_first: Vec<usize>,
     // Newton system.
     gamma: Vec<f64>,
@@ -212,8 +209,8 @@ impl RiccatiSolver {
     pub fn new(qp: &StageQp, settings: Settings) -> Self {
         let (nx, nu, nz, horizon) = (qp.nx, qp.nu, qp.nz(), qp.horizon());
         let mut index = Vec::with_capacity(horizon + 1);
-        let (mut first, mut zeta, mut rows, mut quads) = (0, 0, 0, 0);
-        let (mut row_first, mut quad_first) = (Vec::new(), Vec::new());
+        let (mut first, mut zeta, mut quads) = (0, 0, 0);
+        let mut quad_first = Vec::new();
         for s in &qp.stages {
             let kinds: Vec<Kind> = (0..s.rows.len())
                 .flat_map(|r| [Kind::Upper(r), Kind::Lower(r)])
@@ -245,9 +242,7 @@ impl RiccatiSolver {
                 csr(&|r| s.rows[r].slack.map(|(j, _)| j), s.rows.len());
             let (slack_quads_ptr, slack_quads) =
                 csr(&|q| s.quads[q].slack.map(|(j, _)| j), s.quads.len());
-            row_first.push(rows);
             quad_first.push(quads);
-            rows += s.rows.len();
             quads += s.quads.len();
             let count = kinds.len();
             index.push(StageIndex {
@@ -301,8 +296,6 @@ impl RiccatiSolver {
             rd_zeta: vec![0.0; zeta],
             rdyn: vec![0.0; stages * nx],
             quad_w: vec![0.0; quads],
-            row_az: vec![0.0; rows],
-            row_first,
             quad_first,
             gamma: vec![0.0; m],
             inv_t: vec![0.0; m],
@@ -592,20 +585,19 @@ impl RiccatiSolver {
         }
     }
 
-    /// `rp ← g(z, ζ)` (without `t`), and the rows' `aᵀz`, the quads' `w`.
+    /// `rp ← g(z, ζ)` (without `t`), and the quadratic rows' `w`.
     fn evaluate_inequalities(&mut self, qp: &StageQp) {
         let nz = self.nx + self.nu;
         for (k, s) in qp.stages.iter().enumerate() {
             let zk = &self.z[k * nz..(k + 1) * nz];
             let si = &self.index[k];
             let zeta = &self.zeta[si.zeta..si.zeta + s.penalties.len()];
-            for (r, row) in s.rows.iter().enumerate() {
+            let rp = &mut self.rp[si.first..si.first + si.kinds.len()];
+            for (row, pair) in s.rows.iter().zip(rp.chunks_exact_mut(2)) {
                 let az = dot(&s.index[row.a.range()], &s.value[row.a.range()], zk);
-                self.row_az[self.row_first[k] + r] = az;
                 let relax = row.slack.map_or(0.0, |(j, c)| c * zeta[j]);
-                let [up, lo] = si.row_sides(r);
-                self.rp[si.first + up] = az - relax - row.hi;
-                self.rp[si.first + lo] = row.lo - az - relax;
+                pair[0] = az - relax - row.hi;
+                pair[1] = row.lo - az - relax;
             }
             for (qi, q) in s.quads.iter().enumerate() {
                 let w = dot(&s.index[q.v.range()], &s.value[q.v.range()], zk) + q.v0;
@@ -1044,33 +1036,39 @@ impl RiccatiSolver {
                     -(self.zeta_grad[si.zeta + j] + wdz) / self.zeta_pivot[si.zeta + j];
             }
             let dzeta = &self.dzeta[si.zeta..si.zeta + s.penalties.len()];
-            // `Δt = −rp − ∇gᵀ(Δz, Δζ)` and `Δλ = (−rc − λ Δt)/t` per
-            // inequality, a row's two sides from one product.
-            let mut set = |i: usize, grad_step: f64| {
-                let p = si.first + i;
-                self.dt[p] = -self.rp[p] - grad_step;
-                self.dlambda[p] = (-self.rc[p] - self.lambda[p] * self.dt[p]) * self.inv_t[p];
-            };
-            for (r, row) in s.rows.iter().enumerate() {
+            // `∇gᵀ(Δz, Δζ)` per inequality (a row's two sides from one
+            // product), into `Δt` for the pass below.
+            let grad = &mut self.dt[si.first..si.first + si.kinds.len()];
+            for (r, (row, pair)) in s.rows.iter().zip(grad.chunks_exact_mut(2)).enumerate() {
+                debug_assert_eq!(si.row_sides(r), [2 * r, 2 * r + 1]);
                 let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
                 let ad = dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk);
-                let [up, lo] = si.row_sides(r);
-                set(up, ad - relax);
-                set(lo, -ad - relax);
+                pair[0] = ad - relax;
+                pair[1] = -ad - relax;
             }
             for (qi, q) in s.quads.iter().enumerate() {
                 let w = self.quad_w[self.quad_first[k] + qi];
                 let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
-                set(
-                    si.quad_pos(qi),
+                grad[si.quad_pos(qi)] =
                     2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
                         - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
-                        - relax,
-                );
+                        - relax;
             }
-            for (j, &d) in dzeta.iter().enumerate() {
-                set(si.slack_pos(j), -d);
+            for (g, &d) in grad[si.slack_pos(0)..].iter_mut().zip(dzeta) {
+                *g = -d;
             }
+        }
+        // `Δt = −rp − ∇gᵀ(Δz, Δζ)` and `Δλ = (−rc − λ Δt)/t`.
+        for ((((dt, dl), &rp), &rc), (&l, &inv_t)) in self
+            .dt
+            .iter_mut()
+            .zip(self.dlambda.iter_mut())
+            .zip(&self.rp)
+            .zip(&self.rc)
+            .zip(self.lambda.iter().zip(&self.inv_t))
+        {
+            *dt = -rp - *dt;
+            *dl = (-rc - l * *dt) * inv_t;
         }
     }
 
@@ -1220,9 +1218,8 @@ fn add_gradients(
     gz: &mut [f64],
     gzeta: &mut [f64],
 ) {
-    for (r, row) in s.rows.iter().enumerate() {
-        let [up, lo] = si.row_sides(r);
-        let (wu, wl) = (w[up], w[lo]);
+    for (row, pair) in s.rows.iter().zip(w.chunks_exact(2)) {
+        let (wu, wl) = (pair[0], pair[1]);
         let range = row.a.range();
         axpy_sparse(&s.index[range.clone()], &s.value[range], wu - wl, gz);
         if let Some((j, c)) = row.slack {
