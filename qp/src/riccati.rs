@@ -124,7 +124,9 @@ const PAIRWISE_MEMBERS: usize = 4;
 /// iterations of the cold start; larger complementarity targets or
 /// smaller floors failed more QPs): the slacks' margin above their
 /// smallest admissible value, the multipliers' floor and the
-/// complementarity `t λ` that every pair starts at or above.
+/// complementarity `t λ` that every pair starts at or above. The slacks'
+/// margin is the largest one; each slack's own is set by its multiplier
+/// (see [`RiccatiSolver::start`]).
 const WARM_SLACK_MARGIN: f64 = 1e-2;
 const WARM_MULTIPLIER_FLOOR: f64 = 1e-3;
 const WARM_COMPLEMENTARITY: f64 = 3e-2;
@@ -512,9 +514,12 @@ impl RiccatiSolver {
     /// near-feasible point.)
     ///
     /// Warm (`warm`, after a solved QP of the same structure): the slacks
-    /// at the smallest admissible value plus [`WARM_SLACK_MARGIN`], the
-    /// last solution's multipliers (at least [`WARM_MULTIPLIER_FLOOR`])
-    /// and `t = max(−g, WARM_COMPLEMENTARITY/λ)`.
+    /// at the smallest admissible value plus `WARM_COMPLEMENTARITY/λ_ζ`
+    /// (at most [`WARM_SLACK_MARGIN`]), the last solution's multipliers
+    /// (at least [`WARM_MULTIPLIER_FLOOR`]) and `t = max(−g,
+    /// WARM_COMPLEMENTARITY/λ)`. (A uniform slack margin of 1e-2 started
+    /// every used slack's pair at about 1e-2 times its penalty and took
+    /// 4–28 % more iterations on every preset and drive at 100 Hz.)
     fn start(&mut self, qp: &StageQp, warm: bool) {
         let (nu, nz) = (self.nu, self.nx + self.nu);
         self.z[nu..nz].copy_from_slice(&qp.x0);
@@ -543,9 +548,23 @@ impl RiccatiSolver {
                 }
             }
         }
-        let margin = if warm { WARM_SLACK_MARGIN } else { 1.0 };
-        for z in &mut self.zeta {
-            *z += margin;
+        if warm {
+            // Each slack above its smallest admissible value by what puts
+            // its `ζ ≥ 0` at the complementarity of the other pairs with
+            // the last solution's multiplier (the penalty, about, when the
+            // slack was in use), at most `WARM_SLACK_MARGIN`: a uniform
+            // margin would start every slack's pair at `margin × penalty`.
+            for (k, s) in qp.stages.iter().enumerate() {
+                let si = &self.index[k];
+                for j in 0..s.penalties.len() {
+                    let l = self.warm_lambda[si.first + si.slack_pos(j)].max(WARM_MULTIPLIER_FLOOR);
+                    self.zeta[si.zeta + j] += (WARM_COMPLEMENTARITY / l).min(WARM_SLACK_MARGIN);
+                }
+            }
+        } else {
+            for z in &mut self.zeta {
+                *z += 1.0;
+            }
         }
         self.evaluate_inequalities(qp);
         if warm {
