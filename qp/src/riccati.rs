@@ -131,7 +131,11 @@ const WARM_SLACK_MARGIN: f64 = 1e-2;
 const WARM_MULTIPLIER_FLOOR: f64 = 1e-3;
 const WARM_COMPLEMENTARITY: f64 = 3e-2;
 
-/// Fraction of the way to the boundary that a step may go.
+/// Fraction of the way to the boundary that a step may go. (0.998 and
+/// 0.999 took 3–8 % fewer iterations on Sapphire Space's urban drive,
+/// but 0.998 had a fallback on the hexapod's lane change and 12 % more
+/// iterations on its braking, and 0.999 a reduced-accuracy QP in the
+/// no-allocation test's drive; 0.99 took more everywhere.)
 const STEP_FRACTION: f64 = 0.995;
 
 /// Diagonal shifts of the regularisation ladder, relative to the largest
