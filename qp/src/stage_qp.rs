@@ -297,8 +297,9 @@ impl StageQp {
         let s = &mut self.stages[stage];
         for &(i, ai) in a {
             s.gradient[i] += 2.0 * w * c * ai;
+            let (col, wa) = (&mut s.hessian[i * nz..(i + 1) * nz], 2.0 * w * ai);
             for &(j, aj) in a {
-                s.hessian[i * nz + j] += 2.0 * w * ai * aj;
+                col[j] += wa * aj;
             }
         }
     }
