@@ -180,8 +180,9 @@ pub fn time_mpc(case: &MpcCase) -> Result<MpcTiming, Error> {
         .horizon(case.horizon)
         .blocking(case.blocking.clone())
         .leg_rows(case.leg_rows)
-        .solver(case.solver);
-    let intervals = settings.clone().build()?.blocks().len();
+        .solver(case.solver)
+        .build()?;
+    let intervals = settings.blocks().len();
     let reference = Scenario::Urban.reference(case.dt)?;
     let chain = ResolvedChain::preset(case.preset);
     let plant = chain.chain(Variant::Exact)?;

@@ -10,8 +10,7 @@ use cuegen::chain_source::ResolvedChain;
 use cuegen::controller::CueMode;
 use cuegen::cue::{ReferenceSource, RunSettings};
 use kinematics_gen::{Preset, Variant};
-use mpc::{SettingsBuilder, Weight};
-use studies::MetricsSettings;
+use mpc::{Settings, SettingsBuilder, Weight};
 
 use crate::cli_error::CliError;
 
@@ -364,8 +363,8 @@ pub struct ControllerArgs {
 
 impl ControllerArgs {
     /// `base` (a configuration's settings) with the given flags applied,
-    /// validated.
-    pub fn settings(&self, base: &SettingsBuilder) -> Result<SettingsBuilder, CliError> {
+    /// validated: the one validation of a run's settings.
+    pub fn settings(&self, base: &SettingsBuilder) -> Result<Settings, CliError> {
         let mut b = base.clone();
         if let Some(dt) = self.dt {
             b = b.dt(dt);
@@ -385,12 +384,8 @@ impl ControllerArgs {
         if let Some(solver) = self.solver {
             b = b.solver(solver);
         }
-        if !self.weight.is_empty() {
-            let mut weights = b.clone().build()?.weights().clone();
-            for w in &self.weight {
-                weights.set(w.weight, &w.values)?;
-            }
-            b = b.weights(weights);
+        for w in &self.weight {
+            b = b.weight(w.weight, &w.values)?;
         }
         if let Some(ms) = self.deadline {
             if !(ms.is_finite() && ms > 0.0) {
@@ -402,8 +397,7 @@ impl ControllerArgs {
             }
             b = b.deadline(Some(Duration::from_secs_f64(ms / 1e3)));
         }
-        b.clone().build()?;
-        Ok(b)
+        Ok(b.build()?)
     }
 
     /// The closed-loop run of `mode` with these flags over `base`.
@@ -427,10 +421,10 @@ pub struct MetricsArgs {
 }
 
 impl MetricsArgs {
-    /// `run` with the threshold as the MPC's false-rotation limit, and the
-    /// metric parameters that measure against the same threshold and the
-    /// controller's deadline.
-    pub fn apply(&self, run: &mut RunSettings) -> Result<MetricsSettings, CliError> {
+    /// `base` with the threshold as the MPC's false-rotation limit (the
+    /// run's metric parameters then measure against the same threshold:
+    /// [`cuegen::cue::metrics_settings`]).
+    pub fn apply(&self, base: &SettingsBuilder) -> Result<SettingsBuilder, CliError> {
         if let Some(deg) = self.false_rotation_threshold {
             if !(deg.is_finite() && deg >= 0.0) {
                 return Err(CliError::FlagRange {
@@ -439,14 +433,9 @@ impl MetricsArgs {
                     value: deg,
                 });
             }
-            run.settings = run
-                .settings
-                .clone()
-                .false_rotation_limit(Some(deg.to_radians()));
+            return Ok(base.clone().false_rotation_limit(Some(deg.to_radians())));
         }
-        Ok(cuegen::cue::metrics_settings(
-            &run.settings.clone().build()?,
-        )?)
+        Ok(base.clone())
     }
 }
 

@@ -48,7 +48,7 @@ pub fn compare_cueing(
     measure: &MetricsSettings,
     progress: impl Fn() + Sync,
 ) -> Result<Vec<CueingRun>, Error> {
-    let dt = settings.settings.clone().build()?.dt();
+    let dt = settings.settings.dt();
     let jobs: Vec<(Preset, Scenario, CueMode)> = presets
         .iter()
         .flat_map(|&p| {

@@ -6,9 +6,7 @@ use std::time::Duration;
 use strum::{Display, EnumString, IntoStaticStr, VariantArray, VariantNames};
 
 use kinematics_gen::Variant;
-use mpc::{
-    Command, Mode, MotionCueing, Mpc, Pipelined, SettingsBuilder, State, StepTimes, Washout,
-};
+use mpc::{Command, Mode, MotionCueing, Mpc, Pipelined, Settings, State, StepTimes, Washout};
 
 use crate::chain_source::{LoadedChain, ResolvedChain};
 use crate::error::Error;
@@ -120,15 +118,12 @@ impl Controller {
     pub fn new(
         chain: &ResolvedChain,
         mode: CueMode,
-        settings: &SettingsBuilder,
+        settings: &Settings,
         pipelined: bool,
     ) -> Result<Self, Error> {
         Ok(match mode.mpc_mode() {
             Some(m) => {
-                let mpc = Mpc::new(
-                    chain.chain(Variant::Exact)?,
-                    settings.clone().mode(m).build()?,
-                )?;
+                let mpc = Mpc::new(chain.chain(Variant::Exact)?, settings.clone().with_mode(m)?)?;
                 if pipelined {
                     Controller::Pipelined(Box::new(Pipelined::new(mpc)?))
                 } else {
@@ -136,7 +131,7 @@ impl Controller {
                 }
             }
             None => {
-                let dt = settings.clone().build()?.dt();
+                let dt = settings.dt();
                 let tuning = match mode {
                     CueMode::WashoutOracle => {
                         chain.oracle().ok_or_else(|| Error::NoOracleTuning {

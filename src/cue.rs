@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use kinematics_gen::Variant;
-use mpc::{Chain, Preview, Previewed, Settings, SettingsBuilder, State, Status};
+use mpc::{Chain, Preview, Previewed, Settings, State, Status};
 use studies::{simulate_with, MetricsSettings, Recorder, Reference, Scenario, Simulation, Step};
 
 use crate::chain_source::ResolvedChain;
@@ -44,8 +44,9 @@ impl ReferenceSource {
 pub struct RunSettings {
     /// The cueing algorithm.
     pub mode: CueMode,
-    /// The MPC settings (their step also sets the washout filter's).
-    pub settings: SettingsBuilder,
+    /// The MPC settings, validated (their step also sets the washout
+    /// filter's); an MPC mode's run uses them in its [`Self::mode`].
+    pub settings: Settings,
     /// Run an MPC mode pipelined over a worker thread.
     pub pipelined: bool,
     /// The reference the controller sees ahead of the present sample.
@@ -55,7 +56,7 @@ pub struct RunSettings {
 impl RunSettings {
     /// `mode` with `settings`, on the loop's thread, with the recorded
     /// preview.
-    pub fn new(mode: CueMode, settings: SettingsBuilder) -> Self {
+    pub fn new(mode: CueMode, settings: Settings) -> Self {
         RunSettings {
             mode,
             settings,
@@ -71,13 +72,12 @@ pub fn controller(
     chain: &ResolvedChain,
     run: &RunSettings,
 ) -> Result<Previewed<Controller>, Error> {
-    let settings = run.settings.clone().build()?;
     let controller = Controller::new(chain, run.mode, &run.settings, run.pipelined)?;
     Ok(Previewed::new(
         controller,
         run.preview,
         chain.chain(Variant::Exact)?.rest(),
-        settings.horizon(),
+        run.settings.horizon(),
     )?)
 }
 

@@ -44,11 +44,10 @@ pub struct LiveSettings {
 /// falls back to a safe command instead of delaying every later tick
 /// (docs/RESULTS.md, "Ten minutes on loopback").
 pub fn live_run(run: &RunSettings) -> Result<RunSettings, Error> {
-    let built = run.settings.clone().build()?;
     let mut live = run.clone();
-    if built.deadline().is_none() {
-        let budget = Duration::from_secs_f64(0.8 * built.dt());
-        live.settings = live.settings.deadline(Some(budget));
+    if run.settings.deadline().is_none() {
+        let budget = Duration::from_secs_f64(0.8 * run.settings.dt());
+        live.settings = live.settings.with_deadline(Some(budget))?;
     }
     Ok(live)
 }
@@ -72,7 +71,7 @@ pub fn serve(
         .with_sources(live.sources.clone())
         .with_key(live.key.clone())
         .with_silence(live.silence)
-        .with_deadline(run.settings.clone().build()?.deadline());
+        .with_deadline(run.settings.deadline());
     Ok(live::serve(
         &settings,
         &plant,
@@ -91,14 +90,8 @@ mod tests {
     use crate::controller::CueMode;
 
     fn deadline_ms(settings: SettingsBuilder) -> f64 {
-        let run = live_run(&RunSettings::new(CueMode::Rti, settings)).unwrap();
-        run.settings
-            .build()
-            .unwrap()
-            .deadline()
-            .unwrap()
-            .as_secs_f64()
-            * 1e3
+        let run = live_run(&RunSettings::new(CueMode::Rti, settings.build().unwrap())).unwrap();
+        run.settings.deadline().unwrap().as_secs_f64() * 1e3
     }
 
     /// The live loop's deadline is 80 % of the tick unless the settings

@@ -126,7 +126,7 @@ pub fn soak(
     realtime: bool,
     progress: &mut dyn FnMut(usize),
 ) -> Result<SoakReport, Error> {
-    let s = run.settings.clone().build()?;
+    let s = &run.settings;
     let dt = s.dt();
     let cycle = Scenario::Urban.reference(dt)?;
     let per_minute = steps_per_minute(dt);

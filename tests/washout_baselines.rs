@@ -14,7 +14,7 @@ use mpc::Settings;
 use studies::{tracking_cost, MetricsSettings, Scenario};
 
 fn settings() -> RunSettings {
-    RunSettings::new(CueMode::Washout, Settings::builder())
+    RunSettings::new(CueMode::Washout, Settings::default())
 }
 
 #[test]
@@ -57,7 +57,7 @@ fn the_oracle_is_at_least_as_good_as_the_global_tuning_on_its_scenario() {
             let chain = ResolvedChain::preset(preset).with_oracle(scenario);
             let reference = scenario.reference(objective.dt()).unwrap();
             let cost = |mode| {
-                let run = RunSettings::new(mode, Settings::builder());
+                let run = RunSettings::new(mode, Settings::default());
                 let sim = cue::run(&chain, &reference, &run, &mut || {}).unwrap();
                 tracking_cost(&sim, &objective)
             };

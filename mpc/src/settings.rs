@@ -438,6 +438,39 @@ impl Settings {
     pub fn perception(&self) -> &Perception {
         &self.perception
     }
+
+    /// A builder holding these settings, to change some and validate
+    /// again.
+    pub fn to_builder(&self) -> SettingsBuilder {
+        SettingsBuilder {
+            inner: self.clone(),
+        }
+    }
+
+    /// These settings in `mode`: only the rule that ties the mode to the
+    /// objective is checked again, the rest is validated already.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mpc::{CueObjective, Mode, Settings};
+    /// let s = Settings::builder().objective(CueObjective::Perceived).build().unwrap();
+    /// assert_eq!(s.clone().with_mode(Mode::Lti).unwrap().mode(), Mode::Lti);
+    /// assert!(s.with_mode(Mode::Sqp).is_err());
+    /// ```
+    pub fn with_mode(mut self, mode: Mode) -> Result<Settings, Error> {
+        check_objective(mode, self.objective)?;
+        self.mode = mode;
+        Ok(self)
+    }
+
+    /// These settings with the step `deadline`; only the deadline is
+    /// checked.
+    pub fn with_deadline(mut self, deadline: Option<Duration>) -> Result<Settings, Error> {
+        check_deadline(deadline)?;
+        self.deadline = deadline;
+        Ok(self)
+    }
 }
 
 /// Builder of [`Settings`]; every field has a documented default and
@@ -503,6 +536,14 @@ impl SettingsBuilder {
     pub fn weights(mut self, weights: Weights) -> Self {
         self.inner.weights = weights;
         self
+    }
+    /// One cost weight set to `values` over the builder's weights (as
+    /// [`Weights::set`]: three per body axis for the tracking weights, one
+    /// for the others); the values are checked by
+    /// [`SettingsBuilder::build`].
+    pub fn weight(mut self, weight: Weight, values: &[f64]) -> Result<Self, Error> {
+        self.inner.weights.set(weight, values)?;
+        Ok(self)
     }
     /// False-rotation perception threshold in rad/s (`≥ 0`; `0` charges
     /// every rate error), or `None`. Default `Some(3°/s)`.
@@ -628,22 +669,34 @@ impl SettingsBuilder {
                 reason: "must be in (0, 1e-2]",
             });
         }
-        if s.objective == CueObjective::Perceived && s.mode == Mode::Sqp {
-            return Err(Error::InvalidSetting {
-                field: "objective",
-                value: 1.0,
-                reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
-            });
-        }
-        if s.deadline == Some(Duration::ZERO) {
-            return Err(Error::InvalidSetting {
-                field: "deadline",
-                value: 0.0,
-                reason: "must be positive",
-            });
-        }
+        check_objective(s.mode, s.objective)?;
+        check_deadline(s.deadline)?;
         Ok(s)
     }
+}
+
+/// The perceived objective needs a mode other than SQP.
+fn check_objective(mode: Mode, objective: CueObjective) -> Result<(), Error> {
+    if objective == CueObjective::Perceived && mode == Mode::Sqp {
+        return Err(Error::InvalidSetting {
+            field: "objective",
+            value: 1.0,
+            reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
+        });
+    }
+    Ok(())
+}
+
+/// A deadline, if any, is positive.
+fn check_deadline(deadline: Option<Duration>) -> Result<(), Error> {
+    if deadline == Some(Duration::ZERO) {
+        return Err(Error::InvalidSetting {
+            field: "deadline",
+            value: 0.0,
+            reason: "must be positive",
+        });
+    }
+    Ok(())
 }
 
 fn non_negative(field: &'static str, value: f64) -> Result<(), Error> {

@@ -391,10 +391,11 @@ fn cue<'py>(
     let builder =
         settings_of(settings, "cue(**settings)")?.unwrap_or_else(|| chain.settings().clone());
     let study = |e: cuegen::Error| py_err(e.into());
-    let s = builder.clone().build().map_err(|e| py_err(e.into()))?;
+    let s = builder.build().map_err(|e| py_err(e.into()))?;
     let measure = cuegen::cue::metrics_settings(&s).map_err(|e| py_err(e.into()))?;
     let reference = source.load(s.dt()).map_err(study)?;
-    let run = RunSettings::new(mode, builder);
+    let run = RunSettings::new(mode, s);
+    let s = &run.settings;
     let sim = cuegen::cue::run(&chain, &reference, &run, &mut || {}).map_err(study)?;
     let plant = chain.chain(kinematics_gen::Variant::Exact).map_err(study)?;
     let names = plant.dof_names();
@@ -404,11 +405,11 @@ fn cue<'py>(
         chain: chain.name(),
         scenario: &source.name(),
         dof_names: names,
-        settings: &s,
+        settings: s,
         output_rate_hz: 1.0 / s.dt(),
         pipelined: false,
         preview: run.preview,
-        objective: mode.objective(&s),
+        objective: mode.objective(s),
     };
     let summary = serde_json::to_string(&CueSummary::new(&info, &sim, &m))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;

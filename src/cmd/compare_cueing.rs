@@ -212,10 +212,9 @@ fn write_csv(path: &std::path::Path, runs: &[CueingRun]) -> Result<(), CliError>
 pub fn run(args: &CompareCueingArgs) -> Result<String, CliError> {
     let presets: Vec<Preset> = args.preset.map_or(Preset::ALL.to_vec(), |p| vec![p]);
     let scenarios: Vec<Scenario> = args.scenario.map_or(Scenario::ALL.to_vec(), |s| vec![s]);
-    let mut run = args
-        .controller
-        .run(CueMode::Rti, &SettingsBuilder::default())?;
-    let measure = args.metrics.apply(&mut run)?;
+    let base = args.metrics.apply(&SettingsBuilder::default())?;
+    let run = args.controller.run(CueMode::Rti, &base)?;
+    let measure = cuegen::cue::metrics_settings(&run.settings)?;
     let total = presets.len() * scenarios.len() * CueMode::ALL.len();
     let bar = progress_bar(total, "closed-loop runs");
     let runs = compare_cueing(&presets, &scenarios, CueMode::ALL, &run, &measure, || {

@@ -209,10 +209,11 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
     if let ReferenceSource::Scenario(s) = source {
         chain = chain.with_oracle(s);
     }
-    let mut run = args.controller.run(args.mode, chain.settings())?;
+    let base = args.metrics.apply(chain.settings())?;
+    let mut run = args.controller.run(args.mode, &base)?;
     run.preview = args.preview;
-    let measure = args.metrics.apply(&mut run)?;
-    let s = run.settings.clone().build()?;
+    let measure = cue::metrics_settings(&run.settings)?;
+    let s = &run.settings;
     let rate = match args.output_rate {
         None => 1.0 / s.dt(),
         Some(hz) if hz.is_finite() && hz > 0.0 => hz,
@@ -233,7 +234,7 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
     let chain_name = chain.name();
     // A run with the perceived objective does not overwrite the physical
     // one's files.
-    let objective = match args.mode.objective(&s) {
+    let objective = match args.mode.objective(s) {
         mpc::CueObjective::Perceived => "-perceived",
         _ => "",
     };
@@ -252,11 +253,11 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
             chain: chain_name,
             scenario: &source.name(),
             dof_names: names,
-            settings: &s,
+            settings: s,
             output_rate_hz: rate,
             pipelined: run.pipelined,
             preview: run.preview,
-            objective: args.mode.objective(&s),
+            objective: args.mode.objective(s),
         };
         return output::json(&CueSummary::new(&info, &sim, &m));
     }

@@ -67,7 +67,7 @@ pub fn run(args: &ServeArgs) -> Result<String, CliError> {
     let chain = args.chain.resolve()?;
     let mut run = args.controller.run(args.mode, chain.settings())?;
     run.preview = args.preview;
-    let dt = run.settings.clone().build()?.dt();
+    let dt = run.settings.dt();
     let duration = match args.duration {
         Some(s) if !(s.is_finite() && s > 0.0) => {
             return Err(CliError::FlagRange {

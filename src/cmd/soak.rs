@@ -100,7 +100,7 @@ pub fn run(args: &SoakArgs) -> Result<String, CliError> {
         bar.set_message(format!("{p} (simulated minutes)"));
         let chain = ResolvedChain::preset(p);
         let run = controller.run(args.mode, chain.settings())?;
-        let deadline = run.settings.clone().build()?.deadline();
+        let deadline = run.settings.deadline();
         let report = soak(&chain, &run, args.minutes, args.realtime, &mut |_| {
             bar.inc(1)
         })?;

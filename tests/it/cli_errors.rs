@@ -330,6 +330,12 @@ fn controller_flags_out_of_range_are_input_errors() {
         &[&cue[..], &["--deadline", "0"]].concat(),
         &["--deadline must be finite and > 0 ms"],
     );
+    // The mode is set on the validated settings; the rule tying it to the
+    // objective still holds.
+    fails_with(
+        &[&cue[..], &["--mode", "sqp", "--objective", "perceived"]].concat(),
+        &["objective", "perceived needs mode rti, lti or mrp"],
+    );
     fails_with(
         &[&cue[..], &["--output-rate", "-5"]].concat(),
         &["--output-rate must be finite and > 0 Hz"],

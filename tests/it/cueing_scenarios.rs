@@ -23,7 +23,7 @@ fn corner_on_every_preset() {
         Preset::ALL,
         &[Scenario::Corner],
         &modes,
-        &RunSettings::new(CueMode::Rti, Settings::builder()),
+        &RunSettings::new(CueMode::Rti, Settings::default()),
         &MetricsSettings::default(),
         || {},
     )

@@ -229,3 +229,43 @@ fn washout_set_up_errors() {
         }
     ));
 }
+
+/// A validated `Settings` travels after parsing: changing its mode or
+/// deadline checks only that rule, a weight given alone over a builder
+/// keeps the others, and a builder made from the settings builds them
+/// again unchanged.
+#[test]
+fn validated_settings_change_one_rule_at_a_time() {
+    use mpc::{CueObjective, Weight};
+    let perceived = Settings::builder()
+        .objective(CueObjective::Perceived)
+        .build()
+        .unwrap();
+    assert_eq!(perceived.to_builder().build().unwrap(), perceived);
+    assert_eq!(
+        perceived.clone().with_mode(Mode::Mrp).unwrap().mode(),
+        Mode::Mrp
+    );
+    assert_eq!(
+        field_of(perceived.clone().with_mode(Mode::Sqp)),
+        "objective"
+    );
+    assert_eq!(
+        field_of(perceived.clone().with_deadline(Some(Duration::ZERO))),
+        "deadline"
+    );
+    let ms = Some(Duration::from_millis(8));
+    assert_eq!(perceived.with_deadline(ms).unwrap().deadline(), ms);
+
+    let base = Settings::builder()
+        .weight(Weight::SpecificForce, &[1.0, 2.0, 3.0])
+        .unwrap();
+    let s = base.weight(Weight::Input, &[0.2]).unwrap().build().unwrap();
+    assert_eq!(
+        (s.weights().specific_force, s.weights().input),
+        ([1.0, 2.0, 3.0], 0.2)
+    );
+    assert!(Settings::builder()
+        .weight(Weight::Input, &[1.0, 2.0])
+        .is_err());
+}
