@@ -97,13 +97,16 @@ pub fn metrics_settings(settings: &Settings) -> Result<MetricsSettings, mpc::Err
 
 /// Runs `run.mode` on the exact variant of `chain` over `reference` from
 /// the neutral state, recording every step; `progress()` is called after
-/// each step.
+/// each step. The reference must be sampled at the controller's step
+/// ([`ReferenceSource::load`] at `run.settings.dt()`), else
+/// [`studies::ReferenceError::StepMismatch`].
 pub fn run(
     chain: &ResolvedChain,
     reference: &Reference,
     run: &RunSettings,
     progress: &mut dyn FnMut(),
 ) -> Result<Simulation, Error> {
+    reference.check_step(run.settings.dt())?;
     let plant = chain.chain(Variant::Exact)?;
     let mut controller = controller(chain, run)?;
     let initial = State::neutral(plant.dof())?;

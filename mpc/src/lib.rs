@@ -155,6 +155,7 @@ mod settings;
 mod stage_problem;
 mod state;
 mod terminal;
+mod timing;
 mod vestibular;
 mod washout;
 mod washout_legs;
@@ -178,5 +179,6 @@ pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
 };
 pub use state::{State, MAX_DOF};
+pub use timing::{check_dt, DT_RANGE};
 pub use vestibular::{Canal, Otolith, Vestibular};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};

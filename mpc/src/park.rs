@@ -65,13 +65,7 @@ impl<C: Chain> Park<C> {
                 reason: "must be in (0, 1]",
             });
         }
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::InvalidSetting {
-                field: "dt",
-                value: dt,
-                reason: "must be finite and > 0 s",
-            });
-        }
+        crate::timing::check_dt(dt)?;
         let envelope =
             Envelope::new(chain.limits(), chain.dof_names(), dt)?.with_legs(chain.legs());
         let limits = chain.limits();

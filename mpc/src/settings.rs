@@ -513,7 +513,7 @@ impl SettingsBuilder {
         self.inner.horizon = n;
         self
     }
-    /// Step `dt` in s, `(0, 1]`. Default `0.05`.
+    /// Step `dt` in s, in [`crate::DT_RANGE`] (`[1e-4, 1]`). Default `0.05`.
     pub fn dt(mut self, dt: f64) -> Self {
         self.inner.dt = dt;
         self
@@ -634,13 +634,7 @@ impl SettingsBuilder {
                 reason: "must be in 1..=1000",
             });
         }
-        if !(s.dt > 0.0 && s.dt <= 1.0) {
-            return Err(Error::InvalidSetting {
-                field: "dt",
-                value: s.dt,
-                reason: "must be in (0, 1] s",
-            });
-        }
+        crate::timing::check_dt(s.dt)?;
         s.blocks = s.blocking.blocks(s.horizon)?;
         s.weights.validate()?;
         if let Some(limit) = s.false_rotation_limit {

@@ -368,7 +368,7 @@ struct RawWashout {
 }
 
 impl WashoutSettingsBuilder {
-    /// Step in s, `(0, 1]`. Default `0.05`.
+    /// Step in s, in [`crate::DT_RANGE`]. Default `0.05`.
     pub fn dt(mut self, dt: f64) -> Self {
         self.inner.dt = dt;
         self
@@ -469,13 +469,7 @@ impl WashoutSettingsBuilder {
     /// Validates and returns the settings.
     pub fn build(self) -> Result<WashoutSettings, Error> {
         let s = self.inner;
-        if !(s.dt > 0.0 && s.dt <= 1.0) {
-            return Err(Error::InvalidSetting {
-                field: "dt",
-                value: s.dt,
-                reason: "must be in (0, 1] s",
-            });
-        }
+        crate::timing::check_dt(s.dt)?;
         for (field, value) in s.named() {
             positive(field, value)?;
         }

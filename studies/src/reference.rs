@@ -60,6 +60,14 @@ pub enum ReferenceError {
     /// No samples were given.
     #[error("a reference needs at least one sample")]
     Empty,
+    /// The reference is sampled at another step than the controller's.
+    #[error("the reference is sampled at dt = {reference} s but the controller steps at dt = {controller} s: load it at the controller's step")]
+    StepMismatch {
+        /// The reference's sample step, s.
+        reference: f64,
+        /// The controller's step, s.
+        controller: f64,
+    },
     /// A sample holds NaN or an infinity.
     #[error("sample {row}, channel `{channel}`: value {value} is not finite")]
     NonFinite {
@@ -75,10 +83,11 @@ pub enum ReferenceError {
 impl Reference {
     /// Names of the six channels of a row, in row order.
     pub const CHANNELS: [&'static str; 6] = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"];
-    /// Smallest accepted sample step, s (10 kHz).
-    pub const MIN_DT: f64 = 1e-4;
-    /// Largest accepted sample step, s (1 Hz).
-    pub const MAX_DT: f64 = 1.0;
+    /// Smallest accepted sample step, s (10 kHz): the controller's
+    /// ([`mpc::DT_RANGE`]).
+    pub const MIN_DT: f64 = *mpc::DT_RANGE.start();
+    /// Largest accepted sample step, s (1 Hz): the controller's.
+    pub const MAX_DT: f64 = *mpc::DT_RANGE.end();
 
     /// Builds a reference from its samples, with horizon 1 (no padding).
     ///
@@ -126,6 +135,29 @@ impl Reference {
     /// Sample step, s.
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// Whether a controller stepping at `dt` can be fed this reference,
+    /// one sample per step: [`ReferenceError::StepMismatch`] unless the
+    /// steps agree (to a relative 1e-9, rounding only).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let r = studies::Reference::new(0.01, 0.0, vec![[0.0, 0.0, 9.81, 0.0, 0.0, 0.0]])?;
+    /// assert!(r.check_step(0.01).is_ok());
+    /// assert!(r.check_step(0.05).is_err());
+    /// # Ok::<(), studies::ReferenceError>(())
+    /// ```
+    pub fn check_step(&self, dt: f64) -> Result<(), ReferenceError> {
+        if (self.dt - dt).abs() <= 1e-9 * dt.abs() {
+            Ok(())
+        } else {
+            Err(ReferenceError::StepMismatch {
+                reference: self.dt,
+                controller: dt,
+            })
+        }
     }
 
     /// Time of the first sample, s.
@@ -181,9 +213,9 @@ impl Reference {
     }
 }
 
-/// Checks a sample step against `[Reference::MIN_DT, Reference::MAX_DT]`.
+/// Checks a sample step against the controller's range, [`mpc::DT_RANGE`].
 pub(crate) fn check_dt(dt: f64) -> Result<(), ReferenceError> {
-    if (Reference::MIN_DT..=Reference::MAX_DT).contains(&dt) {
+    if mpc::DT_RANGE.contains(&dt) {
         Ok(())
     } else {
         Err(ReferenceError::InvalidDt { dt })

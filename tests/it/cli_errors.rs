@@ -270,12 +270,14 @@ fn more_dofs_than_the_mpc_holds_is_an_input_error() {
     );
 }
 
+/// A step outside the one dt range (mpc::DT_RANGE) fails as the settings
+/// are validated, before any reference is sampled at it.
 #[test]
 fn a_step_the_scenarios_cannot_be_sampled_at_is_an_input_error() {
     let dt = ["--dt", "0.00005"];
     fails_with(
         &[&["soak", "--preset", "hexapod", "--minutes", "1"][..], &dt].concat(),
-        &["dt = 0.00005"],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
     );
     fails_with(
         &[
@@ -290,7 +292,19 @@ fn a_step_the_scenarios_cannot_be_sampled_at_is_an_input_error() {
             &dt,
         ]
         .concat(),
-        &["dt = 0.00005"],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
+    );
+    fails_with(
+        &[
+            "cue",
+            "--preset",
+            "hexapod",
+            "--scenario",
+            "corner",
+            "--dt",
+            "0.00005",
+        ],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
     );
 }
 

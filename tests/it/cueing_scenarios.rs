@@ -77,3 +77,26 @@ fn corner_on_every_preset() {
     assert!(hf(s, CueMode::Mrp) > 2.0 * hf(s, CueMode::Rti));
     assert!(get(s, CueMode::Lti) > 3.0 * get(s, CueMode::Rti));
 }
+
+/// A reference sampled at another step than the controller's is refused
+/// with both steps named, rather than run one sample per step at the
+/// wrong speed.
+#[test]
+fn reference_at_another_step_is_refused() {
+    use cuegen::chain_source::ResolvedChain;
+    let chain = ResolvedChain::preset(Preset::Hexapod);
+    let run = RunSettings::new(CueMode::Rti, Settings::default());
+    let reference = Scenario::Corner.reference(0.01).expect("a reference");
+    let e = cuegen::cue::run(&chain, &reference, &run, &mut || {}).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            cuegen::Error::Reference(studies::ReferenceError::StepMismatch {
+                reference: 0.01,
+                controller: 0.05
+            })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("dt = 0.01 s"), "{e}");
+}

@@ -3,3 +3,4 @@
 
 mod reference_input;
 mod scenarios;
+mod timing_rules;
