@@ -155,10 +155,13 @@ pub fn servo_samples(
 ) {
     let dt = sim.dt();
     let records = sim.records();
-    // Samples per tick; an integer ratio keeps the ticks' times exact.
-    let per_tick = rate * dt;
-    let whole = (per_tick - per_tick.round()).abs() < 1e-9 && per_tick.round() >= 1.0;
-    let total = (records.len() as f64 * per_tick - 1e-9).ceil() as usize;
+    // Samples per tick; a whole multiple of the tick rate keeps the ticks'
+    // times exact.
+    let whole = mpc::samples_per_tick(rate, dt);
+    let total = match whole {
+        Some(m) => records.len() * m as usize,
+        None => (records.len() as f64 * (rate * dt) - 1e-9).ceil() as usize,
+    };
     let n = plant.dof();
     let mut s = ServoSample {
         t: 0.0,
@@ -170,8 +173,8 @@ pub fn servo_samples(
         status: Status::Solved,
     };
     for j in 0..total {
-        let (k, tau) = if whole {
-            let m = per_tick.round() as usize;
+        let (k, tau) = if let Some(m) = whole {
+            let m = m as usize;
             (j / m, (j % m) as f64 * (dt / m as f64))
         } else {
             let t = j as f64 / rate;

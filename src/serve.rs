@@ -39,17 +39,16 @@ pub struct LiveSettings {
     pub run: RunSettings,
 }
 
-/// `run` as a live loop runs it: a live loop must keep time, so unless the
-/// settings give a deadline, a step that would overrun 80 % of the tick
-/// falls back to a safe command instead of delaying every later tick
-/// (docs/RESULTS.md, "Ten minutes on loopback").
+/// `run` as a live loop runs it: a live loop must keep time, so its
+/// deadline is [`mpc::realtime_deadline`] (unless the settings give one,
+/// 80 % of the tick).
 pub fn live_run(run: &RunSettings) -> Result<RunSettings, Error> {
-    let mut live = run.clone();
-    if run.settings.deadline().is_none() {
-        let budget = Duration::from_secs_f64(0.8 * run.settings.dt());
-        live.settings = live.settings.with_deadline(Some(budget))?;
-    }
-    Ok(live)
+    let s = &run.settings;
+    let deadline = mpc::realtime_deadline(s.deadline(), s.dt());
+    Ok(RunSettings {
+        settings: s.clone().with_deadline(Some(deadline))?,
+        ..run.clone()
+    })
 }
 
 /// Runs `live.run` ([`live_run`]) on the exact variant of `chain` against

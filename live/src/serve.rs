@@ -133,13 +133,7 @@ impl ServeSettings {
 /// whole number `≥ 1`, or the error that says why not.
 fn setpoints_per_tick(rate: Option<f64>, dt: f64) -> Result<u32, LiveError> {
     let Some(rate) = rate else { return Ok(1) };
-    let per_tick = rate * dt;
-    let whole = per_tick.round();
-    if rate.is_finite() && whole >= 1.0 && (per_tick - whole).abs() <= 1e-6 * whole {
-        Ok(whole as u32)
-    } else {
-        Err(LiveError::OutputRate { rate, dt })
-    }
+    mpc::samples_per_tick(rate, dt).ok_or(LiveError::OutputRate { rate, dt })
 }
 
 /// What a live run did.
@@ -260,7 +254,7 @@ pub fn serve(
         buffer: [0u8; COMMAND_HEADER_LEN + 24 * MAX_DOF + 48],
     };
     let neutral = [0.0, 0.0, g, 0.0, 0.0, 0.0];
-    let deadline = settings.deadline.unwrap_or(Duration::from_secs_f64(dt));
+    let deadline = mpc::step_deadline(settings.deadline, dt);
     let expected_ticks = settings
         .duration
         .map_or(360_000, |d| (d.as_secs_f64() / dt) as usize + 1);

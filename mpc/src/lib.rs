@@ -179,6 +179,9 @@ pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
 };
 pub use state::{State, MAX_DOF};
-pub use timing::{check_dt, DT_RANGE};
+pub use timing::{
+    check_dt, realtime_deadline, samples_per_tick, step_deadline, DT_RANGE,
+    REALTIME_DEADLINE_FRACTION,
+};
 pub use vestibular::{Canal, Otolith, Vestibular};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};

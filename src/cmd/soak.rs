@@ -86,20 +86,17 @@ pub fn run(args: &SoakArgs) -> Result<String, CliError> {
             value: 0.0,
         });
     }
-    // 100 Hz, and a deadline of 80 % of the step, unless given.
+    // 100 Hz unless given, and a live loop's deadline (80 % of the step
+    // unless given).
     let mut controller = args.controller.clone();
     controller.dt = controller.dt.or(Some(0.01));
-    let dt = controller.dt.unwrap_or_default();
-    if dt > 0.0 {
-        controller.deadline = controller.deadline.or(Some(0.8 * dt * 1e3));
-    }
     let presets = args.preset.map_or(Preset::ALL.to_vec(), |p| vec![p]);
     let bar = progress_bar(presets.len() * args.minutes, "simulated minutes");
     let mut rows = Vec::new();
     for p in presets {
         bar.set_message(format!("{p} (simulated minutes)"));
         let chain = ResolvedChain::preset(p);
-        let run = controller.run(args.mode, chain.settings())?;
+        let run = cuegen::serve::live_run(&controller.run(args.mode, chain.settings())?)?;
         let deadline = run.settings.deadline();
         let report = soak(&chain, &run, args.minutes, args.realtime, &mut |_| {
             bar.inc(1)

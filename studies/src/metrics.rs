@@ -220,9 +220,7 @@ impl Metrics {
         let mut iterations: Vec<u32> = records.iter().map(|s| s.solver_iterations).collect();
         iterations.sort_unstable();
         let iterations_rank = |p: f64| percentile(&iterations, p).unwrap_or_default();
-        let deadline = settings
-            .deadline
-            .unwrap_or_else(|| Duration::from_secs_f64(dt));
+        let deadline = mpc::step_deadline(settings.deadline, dt);
         Metrics {
             rmse,
             correlation,

@@ -65,7 +65,7 @@ impl Tally {
             limits: plant.limits().clone(),
             boxed: boxed_dofs(plant),
             leg_limits: plant.legs().map(|l| *l.leg_limits()),
-            deadline: deadline.unwrap_or_else(|| Duration::from_secs_f64(dt)),
+            deadline: mpc::step_deadline(deadline, dt),
             times: Vec::with_capacity(capacity),
             sorted: true,
             fallbacks: 0,

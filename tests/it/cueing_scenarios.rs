@@ -100,3 +100,32 @@ fn reference_at_another_step_is_refused() {
     );
     assert!(e.to_string().contains("dt = 0.01 s"), "{e}");
 }
+
+/// The output-rate rule is one rule (mpc::samples_per_tick): a rate a
+/// rounding away from a whole multiple of the tick rate, which the live
+/// loop accepts, gives `cue`'s servo samples exactly on the ticks.
+#[test]
+fn servo_samples_at_a_whole_multiple_fall_on_the_ticks() {
+    use cuegen::chain_source::ResolvedChain;
+    use kinematics_gen::Variant;
+    let chain = ResolvedChain::preset(Preset::Hexapod);
+    let settings = Settings::builder().dt(0.01).build().unwrap();
+    let run = RunSettings::new(CueMode::Washout, settings);
+    let reference = Scenario::Braking.reference(0.01).expect("a reference");
+    let sim = cuegen::cue::run(&chain, &reference, &run, &mut || {}).expect("a run");
+    let plant = chain.chain(Variant::Exact).unwrap();
+    for rate in [1000.0, 1000.0 * (1.0 + 1e-7), 1000.0 * (1.0 - 1e-7)] {
+        assert_eq!(mpc::samples_per_tick(rate, 0.01), Some(10), "{rate}");
+        let mut n = 0;
+        cuegen::cue::servo_samples(&sim, &plant, rate, |s| {
+            if n % 10 == 0 {
+                let k = n / 10;
+                assert_eq!(s.t, k as f64 * 0.01, "sample {n} at {rate} Hz");
+                assert_eq!(s.q, sim.records()[k].q, "sample {n} at {rate} Hz");
+            }
+            n += 1;
+        });
+        assert_eq!(n, 10 * sim.records().len(), "{rate}");
+    }
+    assert_eq!(mpc::samples_per_tick(1000.0 * (1.0 + 1e-5), 0.01), None);
+}

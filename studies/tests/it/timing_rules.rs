@@ -44,3 +44,17 @@ fn every_part_accepts_the_same_steps() {
     assert!(WashoutSettings::builder().dt(1.0).build().is_ok());
     assert!(Reference::new(1.0, 0.0, vec![rest]).is_ok());
 }
+
+/// A step's deadline is the settings' one, else the tick for measuring
+/// (the metrics and the tally count against the same) and 80 % of the
+/// tick for a loop that must keep time.
+#[test]
+fn deadline_defaults() {
+    use std::time::Duration;
+    let ms = Duration::from_millis;
+    assert_eq!(mpc::step_deadline(None, 0.05), ms(50));
+    assert_eq!(mpc::step_deadline(Some(ms(7)), 0.05), ms(7));
+    assert_eq!(mpc::realtime_deadline(None, 0.05), ms(40));
+    assert_eq!(mpc::realtime_deadline(None, 0.01), ms(8));
+    assert_eq!(mpc::realtime_deadline(Some(ms(7)), 0.01), ms(7));
+}
