@@ -201,12 +201,13 @@ impl OpenMpc {
         }
         let state = State::new(q, qd)?;
         let cmd = self.mpc.step(&state, reference);
-        let dt = self.dt();
+        // The MPC's commands are within the limits, so the next state is
+        // finite; the state held is only a guard.
+        let next = state.advanced(cmd.qdd(), self.dt()).unwrap_or(state);
         *out = Command::default();
-        for (i, &u) in cmd.qdd().iter().enumerate() {
-            out.qdd[i] = u;
-            (out.q_next[i], out.qd_next[i]) = mpc::integrate(q[i], qd[i], u, dt);
-        }
+        out.qdd[..cmd.qdd().len()].copy_from_slice(cmd.qdd());
+        out.q_next[..n].copy_from_slice(next.q());
+        out.qd_next[..n].copy_from_slice(next.qd());
         let (status, fallback) = match cmd.status() {
             Status::Solved => (StatusCode::Solved, FallbackCode::None),
             Status::ReducedAccuracy => (StatusCode::ReducedAccuracy, FallbackCode::None),

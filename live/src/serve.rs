@@ -6,7 +6,7 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use mpc::{integrate, Chain, Command, MotionCueing, Park, State, MAX_DOF};
+use mpc::{Chain, Command, MotionCueing, Park, State, MAX_DOF};
 
 use crate::auth::Key;
 use crate::error::LiveError;
@@ -384,12 +384,7 @@ impl Emitter<'_> {
 }
 
 fn advance(state: &State, command: &Command, dt: f64) -> State {
-    let n = state.dof();
-    let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-    for i in 0..n {
-        (q[i], qd[i]) = integrate(state.q()[i], state.qd()[i], command.qdd()[i], dt);
-    }
-    State::new(&q[..n], &qd[..n]).unwrap_or(*state)
+    state.advanced(command.qdd(), dt).unwrap_or(*state)
 }
 
 /// Sleeps until `due` (returns at once if it has passed).

@@ -9,7 +9,6 @@ use crate::chain::Chain;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
 use crate::error::Error;
-use crate::integrator;
 use crate::mpc::Mpc;
 use crate::safety::Envelope;
 use crate::state::{State, MAX_DOF};
@@ -310,13 +309,7 @@ impl<C: Chain + Send + 'static> Pipelined<C> {
         overridden: Option<[f64; MAX_DOF]>,
         reference: &[[f64; 6]],
     ) {
-        let n = state.dof();
-        let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-        for i in 0..n {
-            (q[i], qd[i]) =
-                integrator::step(state.q()[i], state.qd()[i], command.qdd()[i], self.dt);
-        }
-        let Ok(next) = State::new(&q[..n], &qd[..n]) else {
+        let Ok(next) = state.advanced(command.qdd(), self.dt) else {
             self.pending = false;
             return;
         };
@@ -398,11 +391,7 @@ fn substitute<C: Chain>(mpc: &Mpc<C>, state: &State, command: &Command) -> Optio
         return None;
     }
     let dt = mpc.settings().dt();
-    let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-    for i in 0..n {
-        (q[i], qd[i]) = integrator::step(state.q()[i], state.qd()[i], command.qdd()[i], dt);
-    }
-    let next = State::new(&q[..n], &qd[..n]).ok()?;
+    let next = state.advanced(command.qdd(), dt).ok()?;
     let planned = mpc.plan().sample(dt);
     let (qdd, action) = mpc.substitute(&next, planned.as_ref().map(|p| p.qdd()));
     Some(Substitute {

@@ -84,4 +84,37 @@ impl State {
     pub fn qd(&self) -> &[f64] {
         &self.qd[..self.dof]
     }
+
+    /// The state after `dt` under the accelerations `qdd` held constant
+    /// (a command's, one per DoF): the exact double integrator,
+    /// [`crate::integrate`] per DoF. The one next-state rule of every loop
+    /// and door (the closed loop, the pipelined MPC's hand-over and
+    /// substitute, the live loop, the C library's `q_next`). Fails if
+    /// `qdd` has another length than the state or the result is not
+    /// finite.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mpc::State;
+    /// let s = State::new(&[0.0, 1.0], &[1.0, 0.0]).unwrap();
+    /// let next = s.advanced(&[2.0, 0.0], 0.5).unwrap();
+    /// assert_eq!((next.q(), next.qd()), (&[0.75, 1.0][..], &[2.0, 0.0][..]));
+    /// assert!(s.advanced(&[1.0], 0.5).is_err());
+    /// ```
+    pub fn advanced(&self, qdd: &[f64], dt: f64) -> Result<State, Error> {
+        let n = self.dof;
+        if qdd.len() != n {
+            return Err(Error::DimensionMismatch {
+                what: "qdd",
+                expected: n,
+                got: qdd.len(),
+            });
+        }
+        let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+        for i in 0..n {
+            (q[i], qd[i]) = crate::integrator::step(self.q[i], self.qd[i], qdd[i], dt);
+        }
+        State::new(&q[..n], &qd[..n])
+    }
 }

@@ -163,7 +163,6 @@ where
     R: ReferenceWindows + ?Sized,
     O: Observer<C> + ?Sized,
 {
-    let n = plant.dof();
     let dt = cueing.dt();
     let mut state = *initial;
     for k in 0..reference.steps() {
@@ -186,12 +185,9 @@ where
             legs: plant.legs().map(|legs| leg_step(legs, &state, qdd, dt)),
         };
         observer.observe(&step, cueing);
-        let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-        for i in 0..n {
-            (q[i], qd[i]) = integrator::step(state.q()[i], state.qd()[i], qdd[i], dt);
-        }
-        state =
-            State::new(&q[..n], &qd[..n]).expect("exact integration of finite commands is finite");
+        state = state
+            .advanced(qdd, dt)
+            .expect("exact integration of finite commands is finite");
     }
     state
 }

@@ -114,12 +114,13 @@ fn mpc_steps_match_the_rust_mpc() {
             )
         };
         assert_eq!(rc, 0);
-        let expected = direct.step(&State::new(&q, &qd).unwrap(), &window);
+        let state = State::new(&q, &qd).unwrap();
+        let expected = direct.step(&state, &window);
         assert_eq!(&cmd.qdd[..n], expected.qdd(), "step {k}");
         assert!(cmd.qdd[n..].iter().all(|&u| u == 0.0));
-        for i in 0..n {
-            (q[i], qd[i]) = mpc::integrate(q[i], qd[i], cmd.qdd[i], dt);
-        }
+        // The next state is the one rule's, State::advanced.
+        let next = state.advanced(expected.qdd(), dt).unwrap();
+        (q, qd) = (next.q().to_vec(), next.qd().to_vec());
         assert_eq!(&cmd.q_next[..n], &q[..]);
         assert_eq!(&cmd.qd_next[..n], &qd[..]);
     }
