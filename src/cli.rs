@@ -388,13 +388,7 @@ impl ControllerArgs {
             b = b.weight(w.weight, &w.values)?;
         }
         if let Some(ms) = self.deadline {
-            if !(ms.is_finite() && ms > 0.0) {
-                return Err(CliError::FlagRange {
-                    flag: "deadline",
-                    expected: "finite and > 0 ms",
-                    value: ms,
-                });
-            }
+            let ms = CliError::positive("deadline", ms, " ms")?;
             b = b.deadline(Some(Duration::from_secs_f64(ms / 1e3)));
         }
         Ok(b.build()?)
@@ -711,7 +705,9 @@ fn parse_drive_ratio(text: &str) -> Result<(String, f64), String> {
     let bad = || format!("`{text}`: expected DRIVE=RATIO with RATIO > 0");
     let (drive, ratio) = text.rsplit_once('=').ok_or_else(bad)?;
     match ratio.trim().parse::<f64>() {
-        Ok(r) if r > 0.0 && r.is_finite() && !drive.is_empty() => Ok((drive.to_owned(), r)),
+        Ok(r) if mpc::check_positive("ratio", r).is_ok() && !drive.is_empty() => {
+            Ok((drive.to_owned(), r))
+        }
         _ => Err(bad()),
     }
 }

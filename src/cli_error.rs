@@ -27,6 +27,17 @@ pub enum CliError {
         /// The value given.
         value: f64,
     },
+    /// A flag's value that is not finite and positive
+    /// ([`mpc::check_positive`]'s rule, through [`CliError::positive`]).
+    #[error("--{flag} must be finite and > 0{unit}, got {value}")]
+    NotPositive {
+        /// The flag, without dashes.
+        flag: &'static str,
+        /// Its unit, after a space (` ms`), or empty.
+        unit: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A list of values given to a flag that does not fit the chain.
     #[error("--{flag}: {problem}")]
     FlagList {
@@ -114,6 +125,16 @@ pub enum ListProblem {
 }
 
 impl CliError {
+    /// `value` of `--flag` (in `unit`: ` ms`, ` s`, or empty) if it is
+    /// finite and `> 0` (the rule of [`mpc::check_positive`]), else
+    /// [`CliError::NotPositive`].
+    pub fn positive(flag: &'static str, value: f64, unit: &'static str) -> Result<f64, CliError> {
+        match mpc::check_positive(flag, value) {
+            Ok(()) => Ok(value),
+            Err(_) => Err(CliError::NotPositive { flag, unit, value }),
+        }
+    }
+
     /// The process exit code: 2 for input errors, 1 for runtime failures.
     pub fn exit_code(&self) -> u8 {
         if self.is_input() {
@@ -142,6 +163,7 @@ impl CliError {
             CliError::Settings(e) => controller_input(e),
             CliError::Kinematics(e) => kinematics_input(e),
             CliError::FlagRange { .. }
+            | CliError::NotPositive { .. }
             | CliError::FlagList { .. }
             | CliError::UnknownDrive { .. }
             | CliError::Key(_)

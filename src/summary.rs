@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
+use crate::cue::RunSettings;
 use mpc::{Preview, Settings};
 use serde::Serialize;
 use studies::{Metrics, Reference, Simulation};
@@ -193,6 +194,31 @@ pub struct RunInfo<'a> {
     pub preview: Preview,
     /// What the controller tracked ([`crate::controller::CueMode::objective`]).
     pub objective: mpc::CueObjective,
+}
+
+impl<'a> RunInfo<'a> {
+    /// What `run` was, on the chain named `chain` (with `dof_names`) over
+    /// the drive named `scenario`, its CSV rows at `output_rate_hz`: the
+    /// one place `cuegen cue --json` and Python's `cue` describe a run.
+    pub fn new(
+        run: &'a RunSettings,
+        chain: &'a str,
+        scenario: &'a str,
+        dof_names: &'a [&'a str],
+        output_rate_hz: f64,
+    ) -> Self {
+        RunInfo {
+            mode: run.mode.name(),
+            chain,
+            scenario,
+            dof_names,
+            settings: &run.settings,
+            output_rate_hz,
+            pipelined: run.pipelined,
+            preview: run.preview,
+            objective: run.mode.objective(&run.settings),
+        }
+    }
 }
 
 impl CueSummary {

@@ -78,16 +78,23 @@ impl FallbackCode {
         })
     }
 
-    fn of(reason: &FallbackReason) -> Self {
-        match reason {
-            FallbackReason::SolverFailed(_) => FallbackCode::SolverFailed,
-            FallbackReason::DeadlineMiss => FallbackCode::DeadlineMiss,
-            FallbackReason::NonFiniteReference { .. } => FallbackCode::NonFiniteReference,
-            FallbackReason::EmptyReference => FallbackCode::EmptyReference,
-            FallbackReason::StateDimension { .. } => FallbackCode::StateDimension,
-            FallbackReason::UnsafeCommand => FallbackCode::UnsafeCommand,
-            _ => FallbackCode::Other,
-        }
+    /// The code of `reason`: the variant whose value (for the C header) is
+    /// the reason's number [`FallbackReason::code`], the live packets' too;
+    /// `Other` for a number this library does not know.
+    pub fn of(reason: &FallbackReason) -> Self {
+        const NAMED: [FallbackCode; 6] = [
+            FallbackCode::SolverFailed,
+            FallbackCode::DeadlineMiss,
+            FallbackCode::NonFiniteReference,
+            FallbackCode::EmptyReference,
+            FallbackCode::StateDimension,
+            FallbackCode::UnsafeCommand,
+        ];
+        let code = i32::from(reason.code());
+        NAMED
+            .into_iter()
+            .find(|&c| c as i32 == code)
+            .unwrap_or(FallbackCode::Other)
     }
 }
 

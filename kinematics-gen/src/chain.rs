@@ -6,7 +6,7 @@ use std::collections::{HashMap, HashSet};
 use crate::error::ChainError;
 use crate::legs::HexapodGeometry;
 use crate::stage::{DofKind, Stage, Step};
-use cuegen_runtime::HexapodLimits;
+use cuegen_runtime::{HexapodLimits, Limits};
 
 /// A closed interval `[min, max]` in SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -171,6 +171,33 @@ impl Chain {
     /// Gravitational acceleration, m/s² (positive; gravity points along −z).
     pub fn gravity(&self) -> f64 {
         self.gravity
+    }
+
+    /// The DoFs' limits as the controller takes them ([`Limits`], in DoF
+    /// order): what the generated module's `Q_MIN`, … hold, the tape
+    /// chain's and the washout's limits.
+    ///
+    /// # Example
+    /// ```
+    /// use kinematics_gen::{Chain, DofLimits, Stage};
+    /// let chain = Chain::builder("rail")
+    ///     .stage(Stage::Prismatic { name: "x".into(), axis: [1.0, 0.0, 0.0] })
+    ///     .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
+    ///     .build()
+    ///     .unwrap();
+    /// let limits = chain.limits();
+    /// assert_eq!((limits.q_min, limits.qdd_max), (vec![-0.3], vec![5.0]));
+    /// ```
+    pub fn limits(&self) -> Limits {
+        let get = |f: fn(&DofLimits) -> f64| self.dofs.iter().map(|d| f(&d.limits)).collect();
+        Limits {
+            q_min: get(|l| l.position.min),
+            q_max: get(|l| l.position.max),
+            qd_min: get(|l| l.velocity.min),
+            qd_max: get(|l| l.velocity.max),
+            qdd_min: get(|l| l.acceleration.min),
+            qdd_max: get(|l| l.acceleration.max),
+        }
     }
 
     /// The leg geometry of the chain's hexapod stage, if given.

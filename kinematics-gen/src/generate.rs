@@ -120,11 +120,11 @@ pub(crate) fn module_tokens(chain: &Chain, variant: Variant) -> Result<TokenStre
     let n = Literal::usize_unsuffixed(dofs.len());
     let names = dofs.iter().map(|d| d.name.as_str());
     let rotational = dofs.iter().map(|d| d.kind == DofKind::Rotational);
-    let lim =
-        |get: fn(&crate::chain::DofLimits) -> f64| f64_array(dofs.iter().map(|d| get(&d.limits)));
-    let (q_min, q_max) = (lim(|l| l.position.min), lim(|l| l.position.max));
-    let (qd_min, qd_max) = (lim(|l| l.velocity.min), lim(|l| l.velocity.max));
-    let (qdd_min, qdd_max) = (lim(|l| l.acceleration.min), lim(|l| l.acceleration.max));
+    let limits = chain.limits();
+    let lim = |values: &[f64]| f64_array(values.iter().copied());
+    let (q_min, q_max) = (lim(&limits.q_min), lim(&limits.q_max));
+    let (qd_min, qd_max) = (lim(&limits.qd_min), lim(&limits.qd_max));
+    let (qdd_min, qdd_max) = (lim(&limits.qdd_min), lim(&limits.qdd_max));
     let crp = f64_array(chain.crp_offset());
     let gravity = f64_tokens(chain.gravity());
     let chain_name = chain.name();

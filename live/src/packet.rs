@@ -1,7 +1,7 @@
 //! The cuegen v1 packets, byte by byte (docs/PROTOCOL.md): vehicle motion
 //! in (`CUE1`) and setpoints out (`CUC1`). Little-endian throughout.
 
-use mpc::{Command, FallbackAction, FallbackReason, State, Status, MAX_DOF};
+use mpc::{Command, FallbackAction, State, Status, MAX_DOF};
 
 use crate::auth::{Key, TAG_LEN};
 use crate::error::PacketError;
@@ -127,15 +127,7 @@ pub const STATUS_PARKING: u16 = 5;
 /// Fallback reason code of a command packet (0: none).
 pub fn fallback_code(status: Status) -> u16 {
     match status {
-        Status::Fallback { reason, .. } => match reason {
-            FallbackReason::SolverFailed(_) => 1,
-            FallbackReason::DeadlineMiss => 2,
-            FallbackReason::NonFiniteReference { .. } => 3,
-            FallbackReason::EmptyReference => 4,
-            FallbackReason::StateDimension { .. } => 5,
-            FallbackReason::UnsafeCommand => 6,
-            _ => 0xffff,
-        },
+        Status::Fallback { reason, .. } => reason.code(),
         _ => 0,
     }
 }

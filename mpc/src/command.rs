@@ -30,6 +30,18 @@ impl Command {
         c
     }
 
+    /// The answer to a state of `got` DoF for a controller of `expected`
+    /// (park, the washout): zero accelerations of `expected` DoF, a
+    /// [`FallbackReason::StateDimension`] fallback with
+    /// [`FallbackAction::Zero`].
+    pub(crate) fn wrong_dof(expected: usize, got: usize) -> Self {
+        let status = Status::Fallback {
+            reason: FallbackReason::StateDimension { expected, got },
+            action: FallbackAction::Zero,
+        };
+        Command::new(&[0.0; MAX_DOF][..expected], status, 0, 0)
+    }
+
     /// Commanded accelerations, one per DoF (m/s², rad/s²).
     pub fn qdd(&self) -> &[f64] {
         &self.qdd[..self.dof]
@@ -102,6 +114,31 @@ pub enum FallbackReason {
     },
     /// The planned (or filter) command would leave the safe set.
     UnsafeCommand,
+}
+
+impl FallbackReason {
+    /// The reason's number in the doors' interfaces, 1 to 6: the
+    /// `fallback` field of a live command packet (docs/PROTOCOL.md) and the
+    /// C library's `cuegen_fallback` (0 there means no fallback). A reason
+    /// added later gets the next number here, once for both.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mpc::FallbackReason;
+    /// assert_eq!(FallbackReason::DeadlineMiss.code(), 2);
+    /// assert_eq!(FallbackReason::UnsafeCommand.code(), 6);
+    /// ```
+    pub fn code(&self) -> u16 {
+        match self {
+            FallbackReason::SolverFailed(_) => 1,
+            FallbackReason::DeadlineMiss => 2,
+            FallbackReason::NonFiniteReference { .. } => 3,
+            FallbackReason::EmptyReference => 4,
+            FallbackReason::StateDimension { .. } => 5,
+            FallbackReason::UnsafeCommand => 6,
+        }
+    }
 }
 
 /// The safe substitute applied on a fallback.

@@ -133,6 +133,7 @@
 
 mod backend;
 mod chain;
+mod check;
 mod command;
 mod config;
 mod cueing;
@@ -161,6 +162,7 @@ mod washout;
 mod washout_legs;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
+pub use check::check_positive;
 pub use command::{Command, FallbackAction, FallbackReason, Status};
 pub use cuegen_runtime::Outputs;
 pub use cueing::MotionCueing;

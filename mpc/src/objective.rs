@@ -60,14 +60,7 @@ impl Objective {
             } else {
                 w.tracking()
             },
-            error_rate: [
-                w.specific_force_rate[0],
-                w.specific_force_rate[1],
-                w.specific_force_rate[2],
-                w.angular_acceleration[0],
-                w.angular_acceleration[1],
-                w.angular_acceleration[2],
-            ],
+            error_rate: w.error_rate(),
             position: [0.0; MAX_DOF],
             velocity: [0.0; MAX_DOF],
             input: [0.0; MAX_DOF],

@@ -98,15 +98,7 @@ impl<C: Chain> MotionCueing for Park<C> {
         let n = self.envelope.dof();
         let mut u = [0.0; MAX_DOF];
         if state.dof() != n {
-            let reason = FallbackReason::StateDimension {
-                expected: n,
-                got: state.dof(),
-            };
-            let status = Status::Fallback {
-                reason,
-                action: FallbackAction::Zero,
-            };
-            return Command::new(&u[..n], status, 0, 0);
+            return Command::wrong_dof(n, state.dof());
         }
         for (i, u) in u.iter_mut().enumerate().take(n) {
             let (q, qd, a) = (state.q()[i], state.qd()[i], self.acceleration[i]);

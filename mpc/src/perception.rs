@@ -66,13 +66,7 @@ impl Thresholds {
             .map(|v| ("thresholds.specific_force", *v))
             .chain(rate.iter().map(|v| ("thresholds.rate", *v)))
         {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::InvalidSetting {
-                    field,
-                    value: v,
-                    reason: "must be finite and > 0",
-                });
-            }
+            crate::check::check_positive(field, v)?;
         }
         Ok(Thresholds {
             specific_force,
@@ -164,13 +158,7 @@ impl Perception {
     }
     /// With another gravity (finite, `≥ 0`).
     pub fn with_gravity(self, gravity: f64) -> Result<Self, Error> {
-        if !(gravity.is_finite() && gravity >= 0.0) {
-            return Err(Error::InvalidSetting {
-                field: "gravity",
-                value: gravity,
-                reason: "must be finite and >= 0",
-            });
-        }
+        crate::check::check_non_negative("gravity", gravity)?;
         Ok(Perception { gravity, ..self })
     }
 

@@ -68,18 +68,10 @@ impl Preview {
     }
 
     fn validate(self) -> Result<Self, Error> {
-        match self {
-            Preview::Decay { time_constant }
-                if !(time_constant.is_finite() && time_constant > 0.0) =>
-            {
-                Err(Error::InvalidSetting {
-                    field: "preview",
-                    value: time_constant,
-                    reason: "the decay time constant must be finite and > 0 s",
-                })
-            }
-            p => Ok(p),
+        if let Preview::Decay { time_constant } = self {
+            crate::check::check_positive("preview", time_constant)?;
         }
+        Ok(self)
     }
 }
 

@@ -70,18 +70,9 @@ impl RuntimeChain {
         let tape = TapeChain::new(chain, variant)?;
         let d = chain.dofs();
         let names = d.iter().map(|d| d.name.clone()).collect();
-        let get =
-            |f: fn(&kinematics_gen::DofLimits) -> f64| d.iter().map(|d| f(&d.limits)).collect();
         Ok(Self {
             names: dof_names(names),
-            limits: Limits {
-                q_min: get(|l| l.position.min),
-                q_max: get(|l| l.position.max),
-                qd_min: get(|l| l.velocity.min),
-                qd_max: get(|l| l.velocity.max),
-                qdd_min: get(|l| l.acceleration.min),
-                qdd_max: get(|l| l.acceleration.max),
-            },
+            limits: chain.limits(),
             rows: tape.pattern().row_idx().to_vec(),
             cols: tape.pattern().col_idx(),
             legs: chain

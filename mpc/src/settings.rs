@@ -170,6 +170,22 @@ impl Weights {
         let (f, w) = (self.specific_force, self.body_rate);
         [f[0], f[1], f[2], w[0], w[1], w[2]]
     }
+
+    /// The weights of the tracking error's rate `[w_ḟ, w_ω̇]` in the order
+    /// of the outputs.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let mut w = mpc::Weights::default();
+    /// w.specific_force_rate = [1.0, 2.0, 3.0];
+    /// w.angular_acceleration = [4.0, 5.0, 6.0];
+    /// assert_eq!(w.error_rate(), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    /// ```
+    pub fn error_rate(&self) -> [f64; 6] {
+        let (f, w) = (self.specific_force_rate, self.angular_acceleration);
+        [f[0], f[1], f[2], w[0], w[1], w[2]]
+    }
 }
 
 /// A field of [`Weights`] by its name (`specific_force`, `input_rate`,
@@ -693,26 +709,6 @@ fn check_deadline(deadline: Option<Duration>) -> Result<(), Error> {
     Ok(())
 }
 
-fn non_negative(field: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            field,
-            value,
-            reason: "must be finite and >= 0",
-        })
-    }
-}
-
-pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            field,
-            value,
-            reason: "must be finite and > 0",
-        })
-    }
-}
+// The washout's settings check with the same rule.
+use crate::check::check_non_negative as non_negative;
+pub(crate) use crate::check::check_positive as positive;

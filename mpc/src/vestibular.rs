@@ -28,6 +28,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::check::check_positive as positive;
 use crate::error::Error;
 
 /// Otolith model `gain (tau_a s + 1) / ((tau_l s + 1)(tau_s s + 1))`, input
@@ -179,18 +180,6 @@ impl Vestibular {
                 let den = poly_mul(&poly_mul(&[1.0, k.tau_a], &[1.0, k.tau_l]), &[1.0, k.tau_s]);
                 Discrete::new(&num, &den, dt)
             }
-        })
-    }
-}
-
-fn positive(field: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            field,
-            value,
-            reason: "must be finite and > 0",
         })
     }
 }

@@ -99,7 +99,7 @@ use kinematics_gen::{Chain as ChainDef, ConfigError, Stage, Variant};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::chain::{Chain, Limits};
+use crate::chain::Chain;
 use crate::command::{Command, FallbackAction, FallbackReason, Status};
 use crate::cueing::MotionCueing;
 use crate::error::Error;
@@ -854,16 +854,7 @@ impl Washout {
         let (layout, roles) = Layout::new(def)?;
         let dofs = def.dofs();
         let names: Vec<&str> = dofs.iter().map(|d| d.name.as_str()).collect();
-        let get =
-            |f: fn(&kinematics_gen::DofLimits) -> f64| dofs.iter().map(|d| f(&d.limits)).collect();
-        let limits = Limits {
-            q_min: get(|l| l.position.min),
-            q_max: get(|l| l.position.max),
-            qd_min: get(|l| l.velocity.min),
-            qd_max: get(|l| l.velocity.max),
-            qdd_min: get(|l| l.acceleration.min),
-            qdd_max: get(|l| l.acceleration.max),
-        };
+        let limits = def.limits();
         let legs = match (def.hexapod_geometry(), layout.hexapod) {
             (Some(geometry), Some(hexapod)) => {
                 // The tapes give the legs' limits and Jacobian pattern.
@@ -1139,12 +1130,8 @@ impl MotionCueing for Washout {
         let n = self.envelope.dof();
         let mut u = [0.0; MAX_DOF];
         if state.dof() != n {
-            let reason = FallbackReason::StateDimension {
-                expected: n,
-                got: state.dof(),
-            };
             self.fallbacks += 1;
-            return Command::new(&u[..n], fallback(reason, FallbackAction::Zero), 0, 0);
+            return Command::wrong_dof(n, state.dof());
         }
         let reason = match reference.first() {
             None => Some(FallbackReason::EmptyReference),

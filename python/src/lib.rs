@@ -400,17 +400,8 @@ fn cue<'py>(
     let plant = chain.chain(kinematics_gen::Variant::Exact).map_err(study)?;
     let names = plant.dof_names();
     let m = sim.metrics_with(&measure);
-    let info = RunInfo {
-        mode: mode.name(),
-        chain: chain.name(),
-        scenario: &source.name(),
-        dof_names: names,
-        settings: s,
-        output_rate_hz: 1.0 / s.dt(),
-        pipelined: false,
-        preview: run.preview,
-        objective: mode.objective(s),
-    };
+    let scenario = source.name();
+    let info = RunInfo::new(&run, chain.name(), &scenario, names, 1.0 / s.dt());
     let summary = serde_json::to_string(&CueSummary::new(&info, &sim, &m))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let records = sim.records();

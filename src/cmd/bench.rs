@@ -194,13 +194,7 @@ fn cell(v: Option<f64>, width: usize, precision: usize) -> String {
 /// Runs the benchmark and prints the table or JSON.
 pub fn run(args: &BenchArgs) -> Result<String, CliError> {
     let mut out = String::new();
-    if !(args.seconds.is_finite() && args.seconds > 0.0) {
-        return Err(CliError::FlagRange {
-            flag: "seconds",
-            expected: "positive",
-            value: args.seconds,
-        });
-    }
+    CliError::positive("seconds", args.seconds, " s")?;
     let mut mpc_rows = Vec::new();
     if !args.skip_mpc {
         let presets = args.preset.map_or(Preset::ALL.to_vec(), |p| vec![p]);

@@ -216,14 +216,7 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
     let s = &run.settings;
     let rate = match args.output_rate {
         None => 1.0 / s.dt(),
-        Some(hz) if hz.is_finite() && hz > 0.0 => hz,
-        Some(hz) => {
-            return Err(CliError::FlagRange {
-                flag: "output-rate",
-                expected: "finite and > 0 Hz",
-                value: hz,
-            })
-        }
+        Some(hz) => CliError::positive("output-rate", hz, " Hz")?,
     };
     let reference = source.load(s.dt())?;
     let bar = progress_bar(reference.len(), "closed loop (steps)");
@@ -248,17 +241,8 @@ pub fn run(args: &CueArgs) -> Result<String, CliError> {
     plots(&args.out, &stem, &title, &plant, &sim, measure.perception())?;
     let names = plant.dof_names();
     if args.json {
-        let info = RunInfo {
-            mode: args.mode.name(),
-            chain: chain_name,
-            scenario: &source.name(),
-            dof_names: names,
-            settings: s,
-            output_rate_hz: rate,
-            pipelined: run.pipelined,
-            preview: run.preview,
-            objective: args.mode.objective(s),
-        };
+        let scenario = source.name();
+        let info = RunInfo::new(&run, chain_name, &scenario, names, rate);
         return output::json(&CueSummary::new(&info, &sim, &m));
     }
     let mut out = String::new();

@@ -24,15 +24,8 @@ struct ReplayJson {
 
 /// Streams the drive and reports what was sent.
 pub fn run(args: &ReplayArgs) -> Result<String, CliError> {
-    for (flag, value) in [("speed", args.speed), ("dt", args.dt)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(CliError::FlagRange {
-                flag,
-                expected: "finite and > 0",
-                value,
-            });
-        }
-    }
+    CliError::positive("speed", args.speed, "")?;
+    CliError::positive("dt", args.dt, " s")?;
     let settings = ReplaySettings {
         to: args.to,
         format: args.format,

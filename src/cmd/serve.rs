@@ -68,23 +68,11 @@ pub fn run(args: &ServeArgs) -> Result<String, CliError> {
     let mut run = args.controller.run(args.mode, chain.settings())?;
     run.preview = args.preview;
     let dt = run.settings.dt();
-    let duration = match args.duration {
-        Some(s) if !(s.is_finite() && s > 0.0) => {
-            return Err(CliError::FlagRange {
-                flag: "duration",
-                expected: "finite and > 0 s",
-                value: s,
-            })
-        }
-        s => s.map(Duration::from_secs_f64),
-    };
-    if !(args.silence.is_finite() && args.silence > 0.0) {
-        return Err(CliError::FlagRange {
-            flag: "silence",
-            expected: "finite and > 0 s",
-            value: args.silence,
-        });
-    }
+    let duration = args
+        .duration
+        .map(|s| CliError::positive("duration", s, " s").map(Duration::from_secs_f64))
+        .transpose()?;
+    CliError::positive("silence", args.silence, " s")?;
     let sources = live::SourcePolicy::from_allow(&args.allow)?;
     if sources == live::SourcePolicy::Any {
         eprintln!(

@@ -302,14 +302,7 @@ pub struct Tuning {
 pub fn tracking_cost(sim: &Simulation, settings: &Settings) -> f64 {
     let w = settings.weights();
     let out = w.tracking();
-    let rate = [
-        w.specific_force_rate[0],
-        w.specific_force_rate[1],
-        w.specific_force_rate[2],
-        w.angular_acceleration[0],
-        w.angular_acceleration[1],
-        w.angular_acceleration[2],
-    ];
+    let rate = w.error_rate();
     let dt = sim.dt();
     let mut total = 0.0;
     let mut previous: Option<[f64; 6]> = None;

@@ -187,7 +187,7 @@ fn invalid_blocking_is_an_input_error() {
 fn bench_rejects_non_positive_duration() {
     fails_with(
         &["bench", "--seconds", "0"],
-        &["--seconds must be positive"],
+        &["--seconds must be finite and > 0 s"],
     );
 }
 
@@ -354,6 +354,18 @@ fn controller_flags_out_of_range_are_input_errors() {
         &[&cue[..], &["--output-rate", "-5"]].concat(),
         &["--output-rate must be finite and > 0 Hz"],
     );
+    // One rule (mpc::check_positive) for every such flag: infinity and NaN
+    // fail as zero does.
+    for bad in ["inf", "NaN"] {
+        fails_with(
+            &[&cue[..], &["--deadline", bad]].concat(),
+            &["--deadline must be finite and > 0 ms"],
+        );
+        fails_with(
+            &[&cue[..], &["--output-rate", bad]].concat(),
+            &["--output-rate must be finite and > 0 Hz"],
+        );
+    }
     fails_with(
         &[
             "serve",

@@ -126,3 +126,39 @@ fn mpc_steps_match_the_rust_mpc() {
     }
     unsafe { cuegen_mpc_free(c_mpc) };
 }
+
+/// The fallback reason codes are defined once (mpc::FallbackReason::code):
+/// the C library's `cuegen_fallback` and the live command packets give
+/// every reason the same number, and no two reasons share one.
+#[test]
+fn fallback_codes_agree_with_the_live_packets() {
+    use mpc::{FallbackAction, FallbackReason, QpFailure, Status};
+    let reasons = [
+        FallbackReason::SolverFailed(QpFailure::Numerical),
+        FallbackReason::DeadlineMiss,
+        FallbackReason::NonFiniteReference { sample: 3 },
+        FallbackReason::EmptyReference,
+        FallbackReason::StateDimension {
+            expected: 6,
+            got: 5,
+        },
+        FallbackReason::UnsafeCommand,
+    ];
+    let mut seen = Vec::new();
+    for reason in reasons {
+        let code = FallbackCode::of(&reason);
+        assert_ne!(code, FallbackCode::Other, "{reason:?}");
+        assert_eq!(code as i32, i32::from(reason.code()), "{reason:?}");
+        let status = Status::Fallback {
+            reason,
+            action: FallbackAction::Brake,
+        };
+        assert_eq!(live::fallback_code(status), reason.code(), "{reason:?}");
+        assert!(!seen.contains(&reason.code()), "{reason:?}");
+        seen.push(reason.code());
+    }
+    assert_eq!(
+        live::fallback_code(Status::Solved),
+        FallbackCode::None as u16
+    );
+}

@@ -55,3 +55,27 @@ fn rejects_bad_fraction() {
     assert!(Park::new(&chain, 0.01, 1.5).is_err());
     assert!(Park::new(&chain, f64::NAN, 0.5).is_err());
 }
+
+/// A wrong-sized state gets the one wrong-DoF answer from parking and the
+/// washout alike: zero accelerations of the chain's DoF, a
+/// `StateDimension` fallback with the `Zero` action.
+#[test]
+fn wrong_sized_state_gets_the_same_answer_from_park_and_washout() {
+    use mpc::{FallbackAction, FallbackReason, Status, Washout, WashoutSettings};
+    let chain = Hexapod::at(CRP);
+    let mut park = Park::new(&chain, 0.05, 0.25).unwrap();
+    let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let rest = [[0.0, 0.0, 9.81, 0.0, 0.0, 0.0]];
+    let wrong = State::neutral(4).unwrap();
+    let (p, w) = (park.step(&wrong, &rest), washout.step(&wrong, &rest));
+    let expected = Status::Fallback {
+        reason: FallbackReason::StateDimension {
+            expected: 6,
+            got: 4,
+        },
+        action: FallbackAction::Zero,
+    };
+    assert_eq!((p.status(), w.status()), (expected, expected));
+    assert_eq!((p.qdd(), w.qdd()), (&[0.0; 6][..], &[0.0; 6][..]));
+    assert_eq!(washout.fallbacks(), 1);
+}
