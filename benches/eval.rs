@@ -12,7 +12,7 @@ use mpc::LegOutputs;
 /// 64 seeded states (q in [-0.5, 0.5], qd in [-1, 1], qdd in [-2, 2], like
 /// the CasADi peer harness), cycled so that no call repeats its input.
 fn states(n: usize) -> Vec<[Vec<f64>; 3]> {
-    let mut rng = codegen::SplitMix64::new(0x1234);
+    let mut rng = testkit::SplitMix64::new(0x1234);
     let mut unit = move || rng.unit();
     (0..64)
         .map(|_| {

@@ -12,7 +12,8 @@ use studies::{simulate_with, Metrics, Observer, Pacer, Recorder, Scenario, Step}
 use crate::chain_source::{Backend, LoadedChain, ResolvedChain};
 use crate::controller::{Controller, CueMode};
 use crate::error::Error;
-use codegen::SplitMix64;
+use rand_xoshiro::rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// Calls per timed batch: long enough that the clock's own cost (~20 ns)
 /// is negligible, short enough to see outliers.
@@ -30,8 +31,10 @@ pub fn median_p99(samples: &mut [f64]) -> (f64, f64) {
 
 /// Seeded states within the chain's limits: (q, qd, qdd) per state.
 fn states(chain: &kinematics_gen::Chain) -> Vec<[Vec<f64>; 3]> {
-    let mut rng = SplitMix64::new(0x5eed);
-    let mut pick = |r: Range| r.min + (r.max - r.min) * rng.unit();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x5eed);
+    // Uniform in [0, 1) from 53 random bits.
+    let mut unit = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let mut pick = |r: Range| r.min + (r.max - r.min) * unit();
     (0..STATES)
         .map(|_| {
             let d = chain.dofs();

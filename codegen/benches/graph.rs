@@ -26,7 +26,7 @@ fn add<'g>(a: &Mat<'g>, b: &Mat<'g>) -> Mat<'g> {
 
 /// Unit axes from a fixed seed.
 fn axes() -> Vec<[f64; 3]> {
-    let mut rng = codegen::SplitMix64::new(40);
+    let mut rng = testkit::SplitMix64::new(40);
     (0..LINKS)
         .map(|_| {
             let v = [

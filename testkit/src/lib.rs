@@ -1,4 +1,6 @@
-//! Test support shared by the workspace's crates (a dev-dependency only).
+//! Test support shared by the workspace's crates (a dev-dependency only):
+//! the counting allocator and the seeded generator of test inputs,
+//! [`SplitMix64`].
 //!
 //! [`CountingAllocator`] counts the allocations of the current thread while
 //! [`allocations`] runs a closure, so that the no-allocation tests of the
@@ -14,6 +16,10 @@
 //! assert_eq!(testkit::allocations(|| 1 + 1).0, 0);
 //! ```
 #![warn(missing_docs)]
+
+mod rng;
+
+pub use rng::SplitMix64;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

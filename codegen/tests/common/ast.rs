@@ -11,7 +11,7 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::bounded::Bounded;
 use super::scalar::Scalar;
-use codegen::SplitMix64 as Rng;
+use testkit::SplitMix64 as Rng;
 
 /// A handle to a tree node in this thread's arena.
 #[derive(Clone, Copy)]

@@ -9,7 +9,7 @@ use quote::{format_ident, quote};
 
 use super::ast::Ast;
 use super::scalar::Scalar;
-use codegen::SplitMix64 as Rng;
+use testkit::SplitMix64 as Rng;
 
 /// One function of the fixture: `outputs[0]` holds the values, `outputs[1]`
 /// the Jacobian's structural nonzeros (CSC order).

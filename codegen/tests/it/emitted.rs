@@ -8,9 +8,9 @@ use crate::common;
 include!("../fixtures/generated.rs");
 
 use codegen::Graph;
-use codegen::SplitMix64 as Rng;
 use common::cases::{cases, Case as Def};
 use common::fd::{check_jacobian, Checked};
+use testkit::SplitMix64 as Rng;
 
 const POINTS: usize = 64;
 

@@ -561,15 +561,15 @@ pub fn sinusoid_state(
     (q, qd, qdd)
 }
 
-/// The workspace's seeded generator ([`codegen::SplitMix64`]) with this
+/// The workspace's seeded generator ([`testkit::SplitMix64`]) with this
 /// suite's seeding and helpers.
 #[derive(Clone, Debug)]
-pub struct Rng(codegen::SplitMix64);
+pub struct Rng(testkit::SplitMix64);
 
 impl Rng {
     /// The sequence of `seed`.
     pub fn new(seed: u64) -> Self {
-        Rng(codegen::SplitMix64::new(
+        Rng(testkit::SplitMix64::new(
             seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1),
         ))
     }

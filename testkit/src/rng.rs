@@ -1,15 +1,16 @@
 //! The workspace's one seeded generator for test and benchmark inputs
 //! (SplitMix64, Steele et al. 2014, as the CasADi peer harness uses), so
 //! that fixtures and timings are repeatable and do not depend on a
-//! random-number crate's stream. It lives here, at the root of the
-//! dependency graph, so that every crate's tests and benchmarks share it.
+//! random-number crate's stream. It lives here, in the test support
+//! without dependencies, so that every crate's tests and benchmarks (the
+//! code generator's too) share it without it being any crate's API.
 
 /// SplitMix64: a seeded stream of 64-bit numbers.
 ///
 /// # Example
 /// ```
-/// let mut a = codegen::SplitMix64::new(7);
-/// let mut b = codegen::SplitMix64::new(7);
+/// let mut a = testkit::SplitMix64::new(7);
+/// let mut b = testkit::SplitMix64::new(7);
 /// assert_eq!(a.unit(), b.unit());
 /// assert!((0.0..1.0).contains(&a.unit()));
 /// assert!(a.below(3) < 3);
