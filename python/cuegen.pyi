@@ -70,8 +70,10 @@ class Mpc:
     in its units: horizon, dt, blocking, weights (a dict of weight names to
     a number or three), false_rotation_limit (°/s), false_rotation_penalty,
     sqp_max_iterations, sqp_tolerance, solver_max_iterations,
-    solver_tolerance, iterative_refinement. Without any: the chain's own
-    settings.
+    solver_tolerance, iterative_refinement. Each goes over the chain's own
+    settings (its configuration's [mpc] table) key by key, a weights key
+    over that weight alone, as the command line's flags do; without any:
+    the chain's own settings.
     """
 
     def __init__(self, chain: Chain, *, mode: Mode = "rti", **settings: Any) -> None: ...
@@ -87,7 +89,7 @@ class Mpc:
 def cue(
     preset: Optional[str] = None,
     scenario: Optional[str] = None,
-    mode: Literal["rti", "sqp", "lti", "mrp", "washout"] = "rti",
+    mode: Literal["rti", "sqp", "lti", "mrp", "washout", "washout-oracle"] = "rti",
     *,
     config: Optional[Union[str, PathLike[str]]] = None,
     input: Optional[Union[str, PathLike[str]]] = None,
@@ -95,4 +97,5 @@ def cue(
 ) -> dict[str, Any]:
     """A closed-loop run as `cuegen cue`: arrays t, q, qd, qdd, f,
     f_reference, omega, omega_reference, the dof_names and the summary
-    (the object `cuegen cue --json` prints)."""
+    (the object `cuegen cue --json` prints). Keyword settings go over the
+    chain's own key by key, as for Mpc and the command line's flags."""

@@ -246,6 +246,17 @@ impl OpenMpc {
 /// `file`. Text with keys but no `[mpc]` table is an error rather than
 /// silently the defaults.
 pub fn settings_table(text: &str, file: &Path) -> Result<SettingsBuilder, Error> {
+    settings_over(&SettingsBuilder::default(), text, file)
+}
+
+/// `base` with the keys of the `[mpc]` table of `text` over it, key by key
+/// (as the command line's flags go over a configuration's table), else as
+/// [`settings_table`]: Python's keyword settings over a chain's own.
+pub fn settings_over(
+    base: &SettingsBuilder,
+    text: &str,
+    file: &Path,
+) -> Result<SettingsBuilder, Error> {
     let doc: toml::Table =
         toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
     if !doc.is_empty() && !doc.contains_key("mpc") {
@@ -258,5 +269,5 @@ pub fn settings_table(text: &str, file: &Path) -> Result<SettingsBuilder, Error>
         )
         .into());
     }
-    Ok(SettingsBuilder::from_config(text, file)?)
+    Ok(base.clone().with_config(text, file)?)
 }

@@ -33,7 +33,9 @@ mod error;
 mod ffi;
 
 pub use chain::OpenChain;
-pub use controller::{settings_table, Command, FallbackCode, OpenMpc, StatusCode, CUEGEN_MAX_DOF};
+pub use controller::{
+    settings_over, settings_table, Command, FallbackCode, OpenMpc, StatusCode, CUEGEN_MAX_DOF,
+};
 pub use error::{Error, ErrorCode};
 pub use ffi::{
     cuegen_chain_dof, cuegen_chain_dof_name, cuegen_chain_eval, cuegen_chain_free,

@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::error::Error;
 use crate::grid::Blocking;
-use crate::settings::{CueObjective, SettingsBuilder, Solver, UnknownWeight, Weight, Weights};
+use crate::settings::{CueObjective, SettingsBuilder, Solver, UnknownWeight, Weight};
 use strum::VariantNames;
 
 #[derive(Deserialize)]
@@ -66,7 +66,7 @@ impl SettingsBuilder {
     /// The defaults with the `[mpc]` table of the configuration `text`
     /// (read from `file`) applied, validated; the defaults if the file has
     /// no such table. The keys are the names of the [`crate::Settings`]
-    /// and [`Weights`] fields, in the units of their builder methods,
+    /// and [`Weights`](crate::Weights) fields, in the units of their builder methods,
     /// except `false_rotation_limit` in °/s (as the chain's limits are in
     /// degrees). Every error names the file, line, column and field.
     ///
@@ -98,15 +98,38 @@ impl SettingsBuilder {
     /// assert!(e.to_string().starts_with("sim.toml:5:9: mpc.weights.input:"), "{e}");
     /// ```
     pub fn from_config(text: &str, file: &Path) -> Result<SettingsBuilder, ConfigError> {
+        SettingsBuilder::default().with_config(text, file)
+    }
+
+    /// These settings with the keys of the `[mpc]` table of `text` (read
+    /// from `file`) over them, key by key (a `[mpc.weights]` key sets that
+    /// weight alone), as the command line's flags go over a configuration's
+    /// table; validated, errors located as in
+    /// [`SettingsBuilder::from_config`]. Without such a table, these
+    /// settings.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use mpc::SettingsBuilder;
+    /// let file = "[mpc]\nhorizon = 60\n[mpc.weights]\ninput = 0.05\n";
+    /// let base = SettingsBuilder::from_config(file, Path::new("sim.toml")).unwrap();
+    /// let over = "[mpc]\ndt = 0.02\n[mpc.weights]\nposition = 2\n";
+    /// let s = base.with_config(over, Path::new("args")).unwrap().build().unwrap();
+    /// assert_eq!((s.horizon(), s.dt()), (60, 0.02));
+    /// assert_eq!((s.weights().input, s.weights().position), (0.05, 2.0));
+    /// ```
+    pub fn with_config(self, text: &str, file: &Path) -> Result<SettingsBuilder, ConfigError> {
         let raw: RawFile =
             toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
         let Some(table) = raw.mpc else {
-            return Ok(SettingsBuilder::default());
+            return Ok(self);
         };
         let table_span = table.span();
         let m = table.into_inner();
         let mut spans = Spans::default();
-        let mut b = SettingsBuilder::default();
+        let mut b = self;
         if let Some(n) = spans.take("horizon", m.horizon) {
             b = b.horizon(n);
         }
@@ -121,7 +144,7 @@ impl SettingsBuilder {
             b = b.blocking(parsed);
         }
         if let Some(table) = m.weights {
-            let mut w = Weights::default();
+            let mut w = b.current_weights().clone();
             for (name, value) in table.into_inner() {
                 let span = value.span();
                 let at = |message: String| {

@@ -553,6 +553,11 @@ impl SettingsBuilder {
         self.inner.weights = weights;
         self
     }
+    /// The cost weights the builder holds (not yet validated).
+    pub(crate) fn current_weights(&self) -> &Weights {
+        &self.inner.weights
+    }
+
     /// One cost weight set to `values` over the builder's weights (as
     /// [`Weights::set`]: three per body axis for the tracking weights, one
     /// for the others); the values are checked by

@@ -10,7 +10,7 @@ use cuegen::chain_source::ResolvedChain;
 use cuegen::controller::CueMode;
 use cuegen::cue::{ReferenceSource, RunSettings};
 use cuegen::summary::{CueSummary, RunInfo};
-use cuegen_capi::{settings_table, Command, Error, FallbackCode, OpenChain, OpenMpc, StatusCode};
+use cuegen_capi::{settings_over, Command, Error, FallbackCode, OpenChain, OpenMpc, StatusCode};
 use kinematics_gen::Preset;
 use mpc::{Chain as _, SettingsBuilder};
 use numpy::ndarray::Array2;
@@ -47,14 +47,16 @@ fn entries<'a>(a: &'a Vector<'_>) -> Cow<'a, [f64]> {
 }
 
 /// Keyword arguments as the `[mpc]` table of a configuration file (keys
-/// and units as there), so they are checked and reported alike; `None`
+/// and units as there), so they are checked and reported alike, over
+/// `base` (the chain's own settings) key by key, as the CLI's flags; `base`
 /// without any.
 fn settings_of(
     kwargs: Option<&Bound<'_, PyDict>>,
     file: &str,
-) -> PyResult<Option<SettingsBuilder>> {
+    base: &SettingsBuilder,
+) -> PyResult<SettingsBuilder> {
     let Some(kwargs) = kwargs.filter(|k| !k.is_empty()) else {
-        return Ok(None);
+        return Ok(base.clone());
     };
     // One `key = value` line per argument under `[mpc]`, tables inline
     // (`weights = { input = 0.1 }`), so that line numbers count arguments.
@@ -64,9 +66,7 @@ fn settings_of(
         let value = toml_value(&value, &key)?;
         text.push_str(&format!("{key} = {value}\n"));
     }
-    settings_table(&text, Path::new(file))
-        .map(Some)
-        .map_err(py_err)
+    settings_over(base, &text, Path::new(file)).map_err(py_err)
 }
 
 /// A Python value as TOML: bool, int, float, str, a list or tuple of
@@ -286,8 +286,9 @@ impl PyMpc {
                 "mode `{mode}` is not an MPC mode: expected rti, sqp, lti or mrp"
             ))
         })?;
-        let settings = settings_of(settings, "Mpc(**settings)")?;
-        let inner = OpenMpc::new(&chain.inner, settings, mode).map_err(py_err)?;
+        let base = chain.inner.resolved().settings();
+        let settings = settings_of(settings, "Mpc(**settings)", base)?;
+        let inner = OpenMpc::new(&chain.inner, Some(settings), mode).map_err(py_err)?;
         Ok(PyMpc {
             window: Vec::with_capacity(inner.horizon()),
             inner,
@@ -353,8 +354,9 @@ impl PyMpc {
 
 /// Runs motion cueing in closed loop, as `cuegen cue`: the chain
 /// (`preset=` or `config=`), the vehicle motion (`scenario=` or the CSV
-/// file `input=`), the mode (`rti`, `sqp`, `lti`, `mrp`, `washout`) and
-/// `[mpc]` settings as keyword arguments (as for `Mpc`). Returns a dict:
+/// file `input=`), the mode (`rti`, `sqp`, `lti`, `mrp`, `washout`,
+/// `washout-oracle`) and `[mpc]` settings as keyword arguments (as for
+/// `Mpc`: each over the chain's own, as the CLI's flags). Returns a dict:
 /// `t` (steps,), `q`, `qd`, `qdd` (steps, dof), `f`, `f_reference`,
 /// `omega`, `omega_reference` (steps, 3), `dof_names` and `summary`, the
 /// object `cuegen cue --json` prints.
@@ -369,7 +371,7 @@ fn cue<'py>(
     input: Option<PathBuf>,
     settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let chain = match (preset, &config) {
+    let mut chain = match (preset, &config) {
         (Some(p), None) => ResolvedChain::preset(p.parse().map_err(value_error)?),
         (None, Some(path)) => ResolvedChain::config(path).map_err(|e| py_err(e.into()))?,
         _ => {
@@ -388,8 +390,11 @@ fn cue<'py>(
         }
     };
     let mode: CueMode = mode.parse().map_err(value_error)?;
-    let builder =
-        settings_of(settings, "cue(**settings)")?.unwrap_or_else(|| chain.settings().clone());
+    // The washout-oracle mode's tuning is the scenario's, as on the CLI.
+    if let ReferenceSource::Scenario(s) = &source {
+        chain = chain.with_oracle(*s);
+    }
+    let builder = settings_of(settings, "cue(**settings)", chain.settings())?;
     let study = |e: cuegen::Error| py_err(e.into());
     let s = builder.build().map_err(|e| py_err(e.into()))?;
     let measure = cuegen::cue::metrics_settings(&s).map_err(|e| py_err(e.into()))?;

@@ -232,3 +232,28 @@ def test_cue_settings_and_errors(tmp_path):
     bad.write_text("t,f_x,f_y,f_z,omega_x,omega_y,omega_z\n0,0,0,9.81,0,0,0\n0.05,zero,0,9.81,0,0,0\n")
     with pytest.raises(ValueError, match=r"drive.csv:3"):
         cuegen.cue(preset="hexapod", input=bad)
+
+
+def test_keyword_settings_override_the_config_key_by_key(tmp_path):
+    """As `cuegen cue --config F --dt ... --weight ...`: a keyword sets its
+    key (a weights key that weight alone) and the file's other keys stay."""
+    text = (CONFIGS / "hexapod.toml").read_text()
+    text = text.split("[mpc]")[0] if "[mpc]" in text else text
+    config = tmp_path / "tuned.toml"
+    config.write_text(text + "\n[mpc]\nhorizon = 20\ndt = 0.1\n[mpc.weights]\ninput = 0.2\nposition = 3\n")
+    run = cuegen.cue(config=config, scenario="braking", dt=0.05, weights={"position": 2})
+    out = run_cli("cue", "--config", str(config), "--scenario", "braking", "--dt", "0.05",
+                  "--weight", "position=2", "--json", "--out", str(tmp_path))
+    assert without_timings(run["summary"]) == without_timings(out)
+    assert (run["summary"]["horizon"], run["summary"]["dt"]) == (20, 0.05)
+    ch = cuegen.Chain.from_config(config)
+    assert cuegen.Mpc(ch, dt=0.05).horizon == 20
+    assert cuegen.Mpc(ch, horizon=10).dt == 0.1
+
+
+def test_washout_oracle_as_on_the_cli(tmp_path):
+    run = cuegen.cue(preset="hexapod", scenario="braking", mode="washout-oracle")
+    out = run_cli("cue", "--preset", "hexapod", "--scenario", "braking", "--mode", "washout-oracle",
+                  "--json", "--out", str(tmp_path))
+    assert without_timings(run["summary"]) == without_timings(out)
+    assert run["summary"]["mode"] == "washout-oracle"
