@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use kinematics_gen::Variant;
-use mpc::{Chain, Preview, Previewed, Settings, SettingsBuilder, State, Status};
+use mpc::{Chain, Preview, Previewed, Settings, State, Status};
 use studies::{simulate_with, MetricsSettings, Recorder, Reference, Scenario, Simulation, Step};
 
 use crate::chain_source::ResolvedChain;
@@ -44,8 +44,9 @@ impl ReferenceSource {
 pub struct RunSettings {
     /// The cueing algorithm.
     pub mode: CueMode,
-    /// The MPC settings (their step also sets the washout filter's).
-    pub settings: SettingsBuilder,
+    /// The MPC settings, validated (their step also sets the washout
+    /// filter's); an MPC mode's run uses them in its [`Self::mode`].
+    pub settings: Settings,
     /// Run an MPC mode pipelined over a worker thread.
     pub pipelined: bool,
     /// The reference the controller sees ahead of the present sample.
@@ -55,7 +56,7 @@ pub struct RunSettings {
 impl RunSettings {
     /// `mode` with `settings`, on the loop's thread, with the recorded
     /// preview.
-    pub fn new(mode: CueMode, settings: SettingsBuilder) -> Self {
+    pub fn new(mode: CueMode, settings: Settings) -> Self {
         RunSettings {
             mode,
             settings,
@@ -71,13 +72,12 @@ pub fn controller(
     chain: &ResolvedChain,
     run: &RunSettings,
 ) -> Result<Previewed<Controller>, Error> {
-    let settings = run.settings.clone().build()?;
     let controller = Controller::new(chain, run.mode, &run.settings, run.pipelined)?;
     Ok(Previewed::new(
         controller,
         run.preview,
         chain.chain(Variant::Exact)?.rest(),
-        settings.horizon(),
+        run.settings.horizon(),
     )?)
 }
 
@@ -97,13 +97,16 @@ pub fn metrics_settings(settings: &Settings) -> Result<MetricsSettings, mpc::Err
 
 /// Runs `run.mode` on the exact variant of `chain` over `reference` from
 /// the neutral state, recording every step; `progress()` is called after
-/// each step.
+/// each step. The reference must be sampled at the controller's step
+/// ([`ReferenceSource::load`] at `run.settings.dt()`), else
+/// [`studies::ReferenceError::StepMismatch`].
 pub fn run(
     chain: &ResolvedChain,
     reference: &Reference,
     run: &RunSettings,
     progress: &mut dyn FnMut(),
 ) -> Result<Simulation, Error> {
+    reference.check_step(run.settings.dt())?;
     let plant = chain.chain(Variant::Exact)?;
     let mut controller = controller(chain, run)?;
     let initial = State::neutral(plant.dof())?;
@@ -152,10 +155,13 @@ pub fn servo_samples(
 ) {
     let dt = sim.dt();
     let records = sim.records();
-    // Samples per tick; an integer ratio keeps the ticks' times exact.
-    let per_tick = rate * dt;
-    let whole = (per_tick - per_tick.round()).abs() < 1e-9 && per_tick.round() >= 1.0;
-    let total = (records.len() as f64 * per_tick - 1e-9).ceil() as usize;
+    // Samples per tick; a whole multiple of the tick rate keeps the ticks'
+    // times exact.
+    let whole = mpc::samples_per_tick(rate, dt);
+    let total = match whole {
+        Some(m) => records.len() * m as usize,
+        None => (records.len() as f64 * (rate * dt) - 1e-9).ceil() as usize,
+    };
     let n = plant.dof();
     let mut s = ServoSample {
         t: 0.0,
@@ -167,8 +173,8 @@ pub fn servo_samples(
         status: Status::Solved,
     };
     for j in 0..total {
-        let (k, tau) = if whole {
-            let m = per_tick.round() as usize;
+        let (k, tau) = if let Some(m) = whole {
+            let m = m as usize;
             (j / m, (j % m) as f64 * (dt / m as f64))
         } else {
             let t = j as f64 / rate;

@@ -39,18 +39,16 @@ pub struct LiveSettings {
     pub run: RunSettings,
 }
 
-/// `run` as a live loop runs it: a live loop must keep time, so unless the
-/// settings give a deadline, a step that would overrun 80 % of the tick
-/// falls back to a safe command instead of delaying every later tick
-/// (docs/RESULTS.md, "Ten minutes on loopback").
+/// `run` as a live loop runs it: a live loop must keep time, so its
+/// deadline is [`mpc::realtime_deadline`] (unless the settings give one,
+/// 80 % of the tick).
 pub fn live_run(run: &RunSettings) -> Result<RunSettings, Error> {
-    let built = run.settings.clone().build()?;
-    let mut live = run.clone();
-    if built.deadline().is_none() {
-        let budget = Duration::from_secs_f64(0.8 * built.dt());
-        live.settings = live.settings.deadline(Some(budget));
-    }
-    Ok(live)
+    let s = &run.settings;
+    let deadline = mpc::realtime_deadline(s.deadline(), s.dt());
+    Ok(RunSettings {
+        settings: s.clone().with_deadline(Some(deadline))?,
+        ..run.clone()
+    })
 }
 
 /// Runs `live.run` ([`live_run`]) on the exact variant of `chain` against
@@ -72,7 +70,7 @@ pub fn serve(
         .with_sources(live.sources.clone())
         .with_key(live.key.clone())
         .with_silence(live.silence)
-        .with_deadline(run.settings.clone().build()?.deadline());
+        .with_deadline(run.settings.deadline());
     Ok(live::serve(
         &settings,
         &plant,
@@ -91,14 +89,8 @@ mod tests {
     use crate::controller::CueMode;
 
     fn deadline_ms(settings: SettingsBuilder) -> f64 {
-        let run = live_run(&RunSettings::new(CueMode::Rti, settings)).unwrap();
-        run.settings
-            .build()
-            .unwrap()
-            .deadline()
-            .unwrap()
-            .as_secs_f64()
-            * 1e3
+        let run = live_run(&RunSettings::new(CueMode::Rti, settings.build().unwrap())).unwrap();
+        run.settings.deadline().unwrap().as_secs_f64() * 1e3
     }
 
     /// The live loop's deadline is 80 % of the tick unless the settings

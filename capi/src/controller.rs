@@ -78,16 +78,23 @@ impl FallbackCode {
         })
     }
 
-    fn of(reason: &FallbackReason) -> Self {
-        match reason {
-            FallbackReason::SolverFailed(_) => FallbackCode::SolverFailed,
-            FallbackReason::DeadlineMiss => FallbackCode::DeadlineMiss,
-            FallbackReason::NonFiniteReference { .. } => FallbackCode::NonFiniteReference,
-            FallbackReason::EmptyReference => FallbackCode::EmptyReference,
-            FallbackReason::StateDimension { .. } => FallbackCode::StateDimension,
-            FallbackReason::UnsafeCommand => FallbackCode::UnsafeCommand,
-            _ => FallbackCode::Other,
-        }
+    /// The code of `reason`: the variant whose value (for the C header) is
+    /// the reason's number [`FallbackReason::code`], the live packets' too;
+    /// `Other` for a number this library does not know.
+    pub fn of(reason: &FallbackReason) -> Self {
+        const NAMED: [FallbackCode; 6] = [
+            FallbackCode::SolverFailed,
+            FallbackCode::DeadlineMiss,
+            FallbackCode::NonFiniteReference,
+            FallbackCode::EmptyReference,
+            FallbackCode::StateDimension,
+            FallbackCode::UnsafeCommand,
+        ];
+        let code = i32::from(reason.code());
+        NAMED
+            .into_iter()
+            .find(|&c| c as i32 == code)
+            .unwrap_or(FallbackCode::Other)
     }
 }
 
@@ -201,12 +208,13 @@ impl OpenMpc {
         }
         let state = State::new(q, qd)?;
         let cmd = self.mpc.step(&state, reference);
-        let dt = self.dt();
+        // The MPC's commands are within the limits, so the next state is
+        // finite; the state held is only a guard.
+        let next = state.advanced(cmd.qdd(), self.dt()).unwrap_or(state);
         *out = Command::default();
-        for (i, &u) in cmd.qdd().iter().enumerate() {
-            out.qdd[i] = u;
-            (out.q_next[i], out.qd_next[i]) = mpc::integrate(q[i], qd[i], u, dt);
-        }
+        out.qdd[..cmd.qdd().len()].copy_from_slice(cmd.qdd());
+        out.q_next[..n].copy_from_slice(next.q());
+        out.qd_next[..n].copy_from_slice(next.qd());
         let (status, fallback) = match cmd.status() {
             Status::Solved => (StatusCode::Solved, FallbackCode::None),
             Status::ReducedAccuracy => (StatusCode::ReducedAccuracy, FallbackCode::None),
@@ -238,6 +246,17 @@ impl OpenMpc {
 /// `file`. Text with keys but no `[mpc]` table is an error rather than
 /// silently the defaults.
 pub fn settings_table(text: &str, file: &Path) -> Result<SettingsBuilder, Error> {
+    settings_over(&SettingsBuilder::default(), text, file)
+}
+
+/// `base` with the keys of the `[mpc]` table of `text` over it, key by key
+/// (as the command line's flags go over a configuration's table), else as
+/// [`settings_table`]: Python's keyword settings over a chain's own.
+pub fn settings_over(
+    base: &SettingsBuilder,
+    text: &str,
+    file: &Path,
+) -> Result<SettingsBuilder, Error> {
     let doc: toml::Table =
         toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
     if !doc.is_empty() && !doc.contains_key("mpc") {
@@ -250,5 +269,5 @@ pub fn settings_table(text: &str, file: &Path) -> Result<SettingsBuilder, Error>
         )
         .into());
     }
-    Ok(SettingsBuilder::from_config(text, file)?)
+    Ok(base.clone().with_config(text, file)?)
 }

@@ -6,7 +6,7 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use mpc::{integrate, Chain, Command, MotionCueing, Park, State, MAX_DOF};
+use mpc::{Chain, Command, MotionCueing, Park, State, MAX_DOF};
 
 use crate::auth::Key;
 use crate::error::LiveError;
@@ -133,13 +133,7 @@ impl ServeSettings {
 /// whole number `≥ 1`, or the error that says why not.
 fn setpoints_per_tick(rate: Option<f64>, dt: f64) -> Result<u32, LiveError> {
     let Some(rate) = rate else { return Ok(1) };
-    let per_tick = rate * dt;
-    let whole = per_tick.round();
-    if rate.is_finite() && whole >= 1.0 && (per_tick - whole).abs() <= 1e-6 * whole {
-        Ok(whole as u32)
-    } else {
-        Err(LiveError::OutputRate { rate, dt })
-    }
+    mpc::samples_per_tick(rate, dt).ok_or(LiveError::OutputRate { rate, dt })
 }
 
 /// What a live run did.
@@ -260,7 +254,7 @@ pub fn serve(
         buffer: [0u8; COMMAND_HEADER_LEN + 24 * MAX_DOF + 48],
     };
     let neutral = [0.0, 0.0, g, 0.0, 0.0, 0.0];
-    let deadline = settings.deadline.unwrap_or(Duration::from_secs_f64(dt));
+    let deadline = mpc::step_deadline(settings.deadline, dt);
     let expected_ticks = settings
         .duration
         .map_or(360_000, |d| (d.as_secs_f64() / dt) as usize + 1);
@@ -390,12 +384,7 @@ impl Emitter<'_> {
 }
 
 fn advance(state: &State, command: &Command, dt: f64) -> State {
-    let n = state.dof();
-    let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-    for i in 0..n {
-        (q[i], qd[i]) = integrate(state.q()[i], state.qd()[i], command.qdd()[i], dt);
-    }
-    State::new(&q[..n], &qd[..n]).unwrap_or(*state)
+    state.advanced(command.qdd(), dt).unwrap_or(*state)
 }
 
 /// Sleeps until `due` (returns at once if it has passed).

@@ -133,6 +133,7 @@
 
 mod backend;
 mod chain;
+mod check;
 mod command;
 mod config;
 mod cueing;
@@ -155,11 +156,13 @@ mod settings;
 mod stage_problem;
 mod state;
 mod terminal;
+mod timing;
 mod vestibular;
 mod washout;
 mod washout_legs;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
+pub use check::check_positive;
 pub use command::{Command, FallbackAction, FallbackReason, Status};
 pub use cuegen_runtime::Outputs;
 pub use cueing::MotionCueing;
@@ -178,5 +181,9 @@ pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
 };
 pub use state::{State, MAX_DOF};
+pub use timing::{
+    check_dt, realtime_deadline, samples_per_tick, step_deadline, DT_RANGE,
+    REALTIME_DEADLINE_FRACTION,
+};
 pub use vestibular::{Canal, Otolith, Vestibular};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};

@@ -65,13 +65,7 @@ impl<C: Chain> Park<C> {
                 reason: "must be in (0, 1]",
             });
         }
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::InvalidSetting {
-                field: "dt",
-                value: dt,
-                reason: "must be finite and > 0 s",
-            });
-        }
+        crate::timing::check_dt(dt)?;
         let envelope =
             Envelope::new(chain.limits(), chain.dof_names(), dt)?.with_legs(chain.legs());
         let limits = chain.limits();
@@ -104,15 +98,7 @@ impl<C: Chain> MotionCueing for Park<C> {
         let n = self.envelope.dof();
         let mut u = [0.0; MAX_DOF];
         if state.dof() != n {
-            let reason = FallbackReason::StateDimension {
-                expected: n,
-                got: state.dof(),
-            };
-            let status = Status::Fallback {
-                reason,
-                action: FallbackAction::Zero,
-            };
-            return Command::new(&u[..n], status, 0, 0);
+            return Command::wrong_dof(n, state.dof());
         }
         for (i, u) in u.iter_mut().enumerate().take(n) {
             let (q, qd, a) = (state.q()[i], state.qd()[i], self.acceleration[i]);

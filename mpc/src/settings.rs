@@ -170,6 +170,22 @@ impl Weights {
         let (f, w) = (self.specific_force, self.body_rate);
         [f[0], f[1], f[2], w[0], w[1], w[2]]
     }
+
+    /// The weights of the tracking error's rate `[w_ḟ, w_ω̇]` in the order
+    /// of the outputs.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let mut w = mpc::Weights::default();
+    /// w.specific_force_rate = [1.0, 2.0, 3.0];
+    /// w.angular_acceleration = [4.0, 5.0, 6.0];
+    /// assert_eq!(w.error_rate(), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    /// ```
+    pub fn error_rate(&self) -> [f64; 6] {
+        let (f, w) = (self.specific_force_rate, self.angular_acceleration);
+        [f[0], f[1], f[2], w[0], w[1], w[2]]
+    }
 }
 
 /// A field of [`Weights`] by its name (`specific_force`, `input_rate`,
@@ -438,6 +454,39 @@ impl Settings {
     pub fn perception(&self) -> &Perception {
         &self.perception
     }
+
+    /// A builder holding these settings, to change some and validate
+    /// again.
+    pub fn to_builder(&self) -> SettingsBuilder {
+        SettingsBuilder {
+            inner: self.clone(),
+        }
+    }
+
+    /// These settings in `mode`: only the rule that ties the mode to the
+    /// objective is checked again, the rest is validated already.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mpc::{CueObjective, Mode, Settings};
+    /// let s = Settings::builder().objective(CueObjective::Perceived).build().unwrap();
+    /// assert_eq!(s.clone().with_mode(Mode::Lti).unwrap().mode(), Mode::Lti);
+    /// assert!(s.with_mode(Mode::Sqp).is_err());
+    /// ```
+    pub fn with_mode(mut self, mode: Mode) -> Result<Settings, Error> {
+        check_objective(mode, self.objective)?;
+        self.mode = mode;
+        Ok(self)
+    }
+
+    /// These settings with the step `deadline`; only the deadline is
+    /// checked.
+    pub fn with_deadline(mut self, deadline: Option<Duration>) -> Result<Settings, Error> {
+        check_deadline(deadline)?;
+        self.deadline = deadline;
+        Ok(self)
+    }
 }
 
 /// Builder of [`Settings`]; every field has a documented default and
@@ -480,7 +529,7 @@ impl SettingsBuilder {
         self.inner.horizon = n;
         self
     }
-    /// Step `dt` in s, `(0, 1]`. Default `0.05`.
+    /// Step `dt` in s, in [`crate::DT_RANGE`] (`[1e-4, 1]`). Default `0.05`.
     pub fn dt(mut self, dt: f64) -> Self {
         self.inner.dt = dt;
         self
@@ -503,6 +552,19 @@ impl SettingsBuilder {
     pub fn weights(mut self, weights: Weights) -> Self {
         self.inner.weights = weights;
         self
+    }
+    /// The cost weights the builder holds (not yet validated).
+    pub(crate) fn current_weights(&self) -> &Weights {
+        &self.inner.weights
+    }
+
+    /// One cost weight set to `values` over the builder's weights (as
+    /// [`Weights::set`]: three per body axis for the tracking weights, one
+    /// for the others); the values are checked by
+    /// [`SettingsBuilder::build`].
+    pub fn weight(mut self, weight: Weight, values: &[f64]) -> Result<Self, Error> {
+        self.inner.weights.set(weight, values)?;
+        Ok(self)
     }
     /// False-rotation perception threshold in rad/s (`≥ 0`; `0` charges
     /// every rate error), or `None`. Default `Some(3°/s)`.
@@ -593,13 +655,7 @@ impl SettingsBuilder {
                 reason: "must be in 1..=1000",
             });
         }
-        if !(s.dt > 0.0 && s.dt <= 1.0) {
-            return Err(Error::InvalidSetting {
-                field: "dt",
-                value: s.dt,
-                reason: "must be in (0, 1] s",
-            });
-        }
+        crate::timing::check_dt(s.dt)?;
         s.blocks = s.blocking.blocks(s.horizon)?;
         s.weights.validate()?;
         if let Some(limit) = s.false_rotation_limit {
@@ -628,44 +684,36 @@ impl SettingsBuilder {
                 reason: "must be in (0, 1e-2]",
             });
         }
-        if s.objective == CueObjective::Perceived && s.mode == Mode::Sqp {
-            return Err(Error::InvalidSetting {
-                field: "objective",
-                value: 1.0,
-                reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
-            });
-        }
-        if s.deadline == Some(Duration::ZERO) {
-            return Err(Error::InvalidSetting {
-                field: "deadline",
-                value: 0.0,
-                reason: "must be positive",
-            });
-        }
+        check_objective(s.mode, s.objective)?;
+        check_deadline(s.deadline)?;
         Ok(s)
     }
 }
 
-fn non_negative(field: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            field,
-            value,
-            reason: "must be finite and >= 0",
-        })
+/// The perceived objective needs a mode other than SQP.
+fn check_objective(mode: Mode, objective: CueObjective) -> Result<(), Error> {
+    if objective == CueObjective::Perceived && mode == Mode::Sqp {
+        return Err(Error::InvalidSetting {
+            field: "objective",
+            value: 1.0,
+            reason: "perceived needs mode rti, lti or mrp: the SQP line search charges the physical cost",
+        });
     }
+    Ok(())
 }
 
-pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            field,
-            value,
-            reason: "must be finite and > 0",
-        })
+/// A deadline, if any, is positive.
+fn check_deadline(deadline: Option<Duration>) -> Result<(), Error> {
+    if deadline == Some(Duration::ZERO) {
+        return Err(Error::InvalidSetting {
+            field: "deadline",
+            value: 0.0,
+            reason: "must be positive",
+        });
     }
+    Ok(())
 }
+
+// The washout's settings check with the same rule.
+use crate::check::check_non_negative as non_negative;
+pub(crate) use crate::check::check_positive as positive;

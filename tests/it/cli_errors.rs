@@ -187,7 +187,7 @@ fn invalid_blocking_is_an_input_error() {
 fn bench_rejects_non_positive_duration() {
     fails_with(
         &["bench", "--seconds", "0"],
-        &["--seconds must be positive"],
+        &["--seconds must be finite and > 0 s"],
     );
 }
 
@@ -270,12 +270,14 @@ fn more_dofs_than_the_mpc_holds_is_an_input_error() {
     );
 }
 
+/// A step outside the one dt range (mpc::DT_RANGE) fails as the settings
+/// are validated, before any reference is sampled at it.
 #[test]
 fn a_step_the_scenarios_cannot_be_sampled_at_is_an_input_error() {
     let dt = ["--dt", "0.00005"];
     fails_with(
         &[&["soak", "--preset", "hexapod", "--minutes", "1"][..], &dt].concat(),
-        &["dt = 0.00005"],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
     );
     fails_with(
         &[
@@ -290,7 +292,19 @@ fn a_step_the_scenarios_cannot_be_sampled_at_is_an_input_error() {
             &dt,
         ]
         .concat(),
-        &["dt = 0.00005"],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
+    );
+    fails_with(
+        &[
+            "cue",
+            "--preset",
+            "hexapod",
+            "--scenario",
+            "corner",
+            "--dt",
+            "0.00005",
+        ],
+        &["`dt` = 0.00005", "must be in [1e-4, 1] s"],
     );
 }
 
@@ -330,10 +344,28 @@ fn controller_flags_out_of_range_are_input_errors() {
         &[&cue[..], &["--deadline", "0"]].concat(),
         &["--deadline must be finite and > 0 ms"],
     );
+    // The mode is set on the validated settings; the rule tying it to the
+    // objective still holds.
+    fails_with(
+        &[&cue[..], &["--mode", "sqp", "--objective", "perceived"]].concat(),
+        &["objective", "perceived needs mode rti, lti or mrp"],
+    );
     fails_with(
         &[&cue[..], &["--output-rate", "-5"]].concat(),
         &["--output-rate must be finite and > 0 Hz"],
     );
+    // One rule (mpc::check_positive) for every such flag: infinity and NaN
+    // fail as zero does.
+    for bad in ["inf", "NaN"] {
+        fails_with(
+            &[&cue[..], &["--deadline", bad]].concat(),
+            &["--deadline must be finite and > 0 ms"],
+        );
+        fails_with(
+            &[&cue[..], &["--output-rate", bad]].concat(),
+            &["--output-rate must be finite and > 0 Hz"],
+        );
+    }
     fails_with(
         &[
             "serve",

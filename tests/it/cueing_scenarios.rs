@@ -23,7 +23,7 @@ fn corner_on_every_preset() {
         Preset::ALL,
         &[Scenario::Corner],
         &modes,
-        &RunSettings::new(CueMode::Rti, Settings::builder()),
+        &RunSettings::new(CueMode::Rti, Settings::default()),
         &MetricsSettings::default(),
         || {},
     )
@@ -76,4 +76,56 @@ fn corner_on_every_preset() {
     assert!(get(s, CueMode::Mrp) > 1.03 * get(s, CueMode::Rti));
     assert!(hf(s, CueMode::Mrp) > 2.0 * hf(s, CueMode::Rti));
     assert!(get(s, CueMode::Lti) > 3.0 * get(s, CueMode::Rti));
+}
+
+/// A reference sampled at another step than the controller's is refused
+/// with both steps named, rather than run one sample per step at the
+/// wrong speed.
+#[test]
+fn reference_at_another_step_is_refused() {
+    use cuegen::chain_source::ResolvedChain;
+    let chain = ResolvedChain::preset(Preset::Hexapod);
+    let run = RunSettings::new(CueMode::Rti, Settings::default());
+    let reference = Scenario::Corner.reference(0.01).expect("a reference");
+    let e = cuegen::cue::run(&chain, &reference, &run, &mut || {}).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            cuegen::Error::Reference(studies::ReferenceError::StepMismatch {
+                reference: 0.01,
+                controller: 0.05
+            })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("dt = 0.01 s"), "{e}");
+}
+
+/// The output-rate rule is one rule (mpc::samples_per_tick): a rate a
+/// rounding away from a whole multiple of the tick rate, which the live
+/// loop accepts, gives `cue`'s servo samples exactly on the ticks.
+#[test]
+fn servo_samples_at_a_whole_multiple_fall_on_the_ticks() {
+    use cuegen::chain_source::ResolvedChain;
+    use kinematics_gen::Variant;
+    let chain = ResolvedChain::preset(Preset::Hexapod);
+    let settings = Settings::builder().dt(0.01).build().unwrap();
+    let run = RunSettings::new(CueMode::Washout, settings);
+    let reference = Scenario::Braking.reference(0.01).expect("a reference");
+    let sim = cuegen::cue::run(&chain, &reference, &run, &mut || {}).expect("a run");
+    let plant = chain.chain(Variant::Exact).unwrap();
+    for rate in [1000.0, 1000.0 * (1.0 + 1e-7), 1000.0 * (1.0 - 1e-7)] {
+        assert_eq!(mpc::samples_per_tick(rate, 0.01), Some(10), "{rate}");
+        let mut n = 0;
+        cuegen::cue::servo_samples(&sim, &plant, rate, |s| {
+            if n % 10 == 0 {
+                let k = n / 10;
+                assert_eq!(s.t, k as f64 * 0.01, "sample {n} at {rate} Hz");
+                assert_eq!(s.q, sim.records()[k].q, "sample {n} at {rate} Hz");
+            }
+            n += 1;
+        });
+        assert_eq!(n, 10 * sim.records().len(), "{rate}");
+    }
+    assert_eq!(mpc::samples_per_tick(1000.0 * (1.0 + 1e-5), 0.01), None);
 }
