@@ -53,7 +53,14 @@ fn compile(linkage: &str, out: &Path) {
 }
 
 fn run(exe: &Path, preset: &str) -> serde_json::Value {
-    let out = Command::new(exe).arg(preset).output().unwrap();
+    // `cargo test` puts `target/debug` on the loader's path, ahead of the
+    // executable's run path, and a `libcuegen_capi.so` there is only as
+    // new as the last `cargo build -p cuegen-capi`: load the one linked.
+    let out = Command::new(exe)
+        .arg(preset)
+        .env("LD_LIBRARY_PATH", library_dir())
+        .output()
+        .unwrap();
     assert!(
         out.status.success(),
         "{}",
