@@ -287,26 +287,32 @@ fn rest_gives_no_motion() {
     }
 }
 
-/// Peak cabin pitch and roll over a run, rad: `−asin` and `asin` of the x
+/// Cabin pitch and roll of a record, rad: `−asin` and `asin` of the x
 /// and y entries of the bottom row of `R_IB` (the hexapod's for a
 /// yaw-drive below it; turned by the drive's angle for one above it, the
 /// Sapphire Space, whose cabin tilts by a mix of the hexapod's roll and
 /// pitch when the drive has turned).
-fn peak_tilt(sim: &studies::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
+fn cabin_tilt(rec: &studies::Record, def: &kinematics_gen::Chain) -> (f64, f64) {
     let at = |n: &str| def.dofs().iter().position(|d| d.name == n);
     let stage = |k: Stage| def.stages().iter().position(|s| *s == k);
     let above = stage(Stage::YawDrive) > stage(Stage::Hexapod);
     let (phi, theta, drive) = (at("phi").unwrap(), at("theta").unwrap(), at("psi_d"));
+    let sf = rec.q[phi].sin();
+    let (st, ct) = rec.q[theta].sin_cos();
+    let row = [-st, ct * sf];
+    let (s, c) = match drive {
+        Some(i) if above => rec.q[i].sin_cos(),
+        _ => (0.0, 1.0),
+    };
+    let (x, y) = (row[0] * c + row[1] * s, -row[0] * s + row[1] * c);
+    (-x.asin(), y.asin())
+}
+
+/// Peak cabin pitch and roll over a run, rad ([`cabin_tilt`]).
+fn peak_tilt(sim: &studies::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
     sim.records().iter().fold((0.0f64, 0.0f64), |(p, r), rec| {
-        let sf = rec.q[phi].sin();
-        let (st, ct) = rec.q[theta].sin_cos();
-        let row = [-st, ct * sf];
-        let (s, c) = match drive {
-            Some(i) if above => rec.q[i].sin_cos(),
-            _ => (0.0, 1.0),
-        };
-        let (x, y) = (row[0] * c + row[1] * s, -row[0] * s + row[1] * c);
-        (p.max(x.asin().abs()), r.max(y.asin().abs()))
+        let (pitch, roll) = cabin_tilt(rec, def);
+        (p.max(pitch.abs()), r.max(roll.abs()))
     })
 }
 
@@ -395,4 +401,127 @@ fn shipped_tuning_renders_sustained_cues() {
         }
     }
     assert!(missed.is_empty(), "targets missed: {missed:#?}");
+}
+
+/// After the built-in braking comes to rest (held at rest 15 s more), the
+/// shipped tuning tilts back, on every preset at 20 Hz. From the first
+/// sample after which the reference stays within 0.3 m/s² and 0.01 rad/s
+/// of rest:
+/// - the cabin's pitch grows by at most what the tilt filter needs to stop
+///   from the tilt-rate limit `v` (`tilt_turns_back_when_its_target_falls`:
+///   `v²/(2 a)` at the acceleration limit, plus the low-pass's own coast
+///   from the pitch at that sample, plus a step);
+/// - the head's angular rate stays at or below the tilt-rate limit (3 °/s,
+///   the perception threshold);
+/// - `|f_x|` at the head stays within the tilted share of gravity at that
+///   bound, `g sin(θ₀ + growth bound)` (the translations add up to
+///   0.21 m/s² to the share of the moment's tilt, measured, while the tilt
+///   is still below the bound's);
+/// - after 15 s the pitch is below 0.1° and `|f_x|` below 0.03 m/s²
+///   (measured: at most 0.05° and 0.018 m/s², Sapphire Space, whose
+///   rotational channel washes out at 0.009 rad/s).
+///
+/// Before the fix (a low-pass in front of a separate rate limiter, which
+/// wound up), Ruby Space's pitch kept rising at the rate limit at rest
+/// (9.7° to 15.2° from 5 to 7 s, f_x to −2.7 m/s², 0.059 rad/s at the
+/// head), and the Sapphire Space (0.060 rad/s) and moog-class (0.069
+/// rad/s) likewise.
+#[test]
+fn braking_stop_tilts_back() {
+    let dt = 0.05;
+    let g = 9.81;
+    let mut reference = Scenario::Braking.reference(dt).unwrap().samples().to_vec();
+    reference.extend(std::iter::repeat_n(REST, (15.0 / dt) as usize));
+    let rest = reference
+        .iter()
+        .rposition(|r| {
+            (r[0].abs() > 0.3 || r[1].abs() > 0.3 || (r[2] - REST[2]).abs() > 0.3)
+                || r[3..].iter().any(|w| w.abs() > 0.01)
+        })
+        .unwrap()
+        + 1;
+    let mut missed = Vec::new();
+    for &preset in Preset::ALL {
+        let def = preset.chain();
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
+        let s = global_washout(preset, dt);
+        let mut w = Washout::new(&def, s.clone()).unwrap();
+        let sim = simulate(
+            plant,
+            &mut w,
+            &reference,
+            &State::neutral(plant.dof()).unwrap(),
+        );
+        let m = sim.metrics();
+        assert_eq!((m.fallbacks, m.limit_violations), (0, 0), "{preset}");
+        let records = &sim.records()[rest..];
+        let a0 = cabin_tilt(&records[0], &def).0;
+        let (v, wn, accel) = (
+            s.tilt_rate_limit(),
+            s.tilt_frequency(),
+            s.tilt_acceleration_limit(),
+        );
+        let t_star = v / (wn * (v + wn * a0));
+        let coast = (-wn * t_star).exp() * (a0 + (v + wn * a0) * t_star) - a0;
+        let stopping = v * v / (2.0 * accel) + coast + v * dt;
+        let pitch: Vec<f64> = records.iter().map(|r| cabin_tilt(r, &def).0).collect();
+        let growth = pitch
+            .iter()
+            .map(|p| p - a0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let rate = records
+            .iter()
+            .map(|r| r.y[3..].iter().map(|w| w * w).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        let f_x = records.iter().map(|r| r.y[0].abs()).fold(0.0, f64::max);
+        let share = g * (a0 + stopping).sin();
+        let translations = records
+            .iter()
+            .zip(&pitch)
+            .map(|(r, p)| r.y[0].abs() - g * p.sin().abs())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let last = records.last().unwrap();
+        let (end_tilt, end_f_x) = (*pitch.last().unwrap(), last.y[0]);
+        println!(
+            "{preset}: at rest ({:.2} s) pitch {:.2}°, f_x {:.3}; then growth {:.3}° (bound {:.3}°), \
+             max |ω| {rate:.4} rad/s, max |f_x| {f_x:.3} (bound {share:.3}, above the tilt's share {translations:.3}); \
+             end pitch {:.4}°, f_x {end_f_x:.4}",
+            rest as f64 * dt,
+            a0.to_degrees(),
+            records[0].y[0],
+            growth.to_degrees(),
+            stopping.to_degrees(),
+            end_tilt.to_degrees(),
+        );
+        let mut check = |ok: bool, what: String| {
+            if !ok {
+                missed.push(format!("{preset}: {what}"));
+            }
+        };
+        check(
+            growth <= stopping,
+            format!(
+                "pitch grew {:.3}° at rest (bound {:.3}°)",
+                growth.to_degrees(),
+                stopping.to_degrees()
+            ),
+        );
+        check(
+            rate <= v * (1.0 + 1e-3),
+            format!("|ω| {rate:.4} rad/s at rest"),
+        );
+        check(
+            f_x <= share,
+            format!("|f_x| {f_x:.3} at rest (bound {share:.3})"),
+        );
+        check(
+            end_tilt.abs() < 0.1f64.to_radians() && end_f_x.abs() < 0.03,
+            format!(
+                "pitch {:.3}°, f_x {end_f_x:.3} after 15 s at rest",
+                end_tilt.to_degrees()
+            ),
+        );
+    }
+    assert!(missed.is_empty(), "{missed:#?}");
 }

@@ -1,6 +1,7 @@
 //! The washout against a second implementation written separately from
 //! its module docs (filters as state-space models integrated by the
-//! trapezoidal rule, Euler rates by solving `W(φ, θ) ė = ω`, rotations as
+//! trapezoidal rule, the tilt's limited low-pass as a state-space model
+//! stepped by backward Euler, Euler rates by solving `W(φ, θ) ė = ω`, rotations as
 //! composed matrices, its own closed loop), and the tilt coordination's
 //! mechanism: in a sustained braking the pitch rises at the tilt-rate
 //! limit to `−asin(k f_x / g)` (capped at 90 % of the range) and the
@@ -59,10 +60,6 @@ impl Trapezoidal {
             u: 0.0,
             dt,
         }
-    }
-    /// `w² / (s² + 2w s + w²)`.
-    fn low_pass2(w: f64, dt: f64) -> Self {
-        Self::canonical(2.0 * w, w * w, [w * w, 0.0], 0.0, dt)
     }
     /// `(2w s + w²) / (s² + 2w s + w²)`.
     fn complementary(w: f64, dt: f64) -> Self {
@@ -171,9 +168,8 @@ struct Reference {
     rails: Option<[usize; 2]>,
     yaw_drive: Option<usize>,
     yaw_above: bool,
-    tilt_lp: [Trapezoidal; 2],
-    /// Tilt angle, rate and previous target per axis.
-    tilt: [(f64, f64, f64); 2],
+    /// Tilt angle and rate per axis (the states of its low-pass).
+    tilt: [(f64, f64); 2],
     rate_hp: [Trapezoidal; 2],
     yaw_hp: Trapezoidal,
     yaw_split: Trapezoidal,
@@ -214,8 +210,7 @@ impl Reference {
             rails: at("x_d").map(|x| [x, at("y_d").unwrap()]),
             yaw_drive,
             yaw_above,
-            tilt_lp: [Trapezoidal::low_pass2(s.tilt_frequency(), dt); 2],
-            tilt: [(0.0, 0.0, 0.0); 2],
+            tilt: [(0.0, 0.0); 2],
             rate_hp: [Trapezoidal::high_pass2(s.rate_frequency(), 1.0, dt); 2],
             yaw_hp: Trapezoidal::high_pass2(s.yaw_frequency(), 1.0, dt),
             yaw_split: Trapezoidal::complementary(s.yaw_crossover(), dt),
@@ -235,21 +230,38 @@ impl Reference {
         }
     }
 
-    /// The tilt's limited follower (the documented rule: feed-forward of
-    /// the target's rate plus a pull of gain `accel / rate` toward it,
-    /// clamped to the rate limit, the rate changing by at most
-    /// `accel · dt`).
+    /// The tilt's limited low-pass (the documented rule): the
+    /// critically damped `ẋ = A x + B u`, `x = (θ, θ̇)`, `u` the target,
+    /// one backward-Euler step `(I − dt A) x⁺ = x + dt B u` for the rate
+    /// it would take; toward the target at most `accel / rate` (at most
+    /// `1/dt`) times the distance to it, at most the rate limit, changing
+    /// by at most `accel · dt`; the angle then advances by the rate.
     fn tilt_rate(&mut self, c: usize, target: f64) -> f64 {
-        let (dt, rate, accel) = (
+        let (dt, w, rate, accel) = (
             self.s.dt(),
+            self.s.tilt_frequency(),
             self.s.tilt_rate_limit(),
             self.s.tilt_acceleration_limit(),
         );
-        let (angle, current, previous) = self.tilt[c];
-        let wanted =
-            ((target - previous) / dt + (target - angle) * accel / rate).clamp(-rate, rate);
+        let (angle, current) = self.tilt[c];
+        let a = [[0.0, 1.0], [-w * w, -2.0 * w]];
+        let m = [
+            [1.0 - dt * a[0][0], -dt * a[0][1]],
+            [-dt * a[1][0], 1.0 - dt * a[1][1]],
+        ];
+        let rhs = [angle, current + dt * w * w * target];
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let free = (m[0][0] * rhs[1] - m[1][0] * rhs[0]) / det;
+        let error = target - angle;
+        let gain = (accel / rate).min(1.0 / dt);
+        let wanted = if free.signum() == error.signum() && free.abs() > gain * error.abs() {
+            gain * error
+        } else {
+            free
+        }
+        .clamp(-rate, rate);
         let next = current + (wanted - current).clamp(-accel * dt, accel * dt);
-        self.tilt[c] = (angle + next * dt, next, target);
+        self.tilt[c] = (angle + next * dt, next);
         next
     }
 
@@ -260,11 +272,11 @@ impl Reference {
         let psi_d = self.yaw_drive.map_or(0.0, |i| q[i]);
         let turn = rot(2, psi_d);
         // 1. Tilt targets in the platform frame.
-        let lp = [0, 1].map(|c| self.tilt_lp[c].next(s.tilt_gain() * f_ref[c]));
+        let k_f = [0, 1].map(|c| s.tilt_gain() * f_ref[c]);
         let platform_force = if self.yaw_above {
-            apply(&turn, [lp[0], lp[1], 0.0])
+            apply(&turn, [k_f[0], k_f[1], 0.0])
         } else {
-            [lp[0], lp[1], 0.0]
+            [k_f[0], k_f[1], 0.0]
         };
         let mut tilt = [0.0; 2];
         for (c, (index, target)) in [
