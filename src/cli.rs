@@ -577,6 +577,11 @@ pub struct CompareCueingArgs {
     /// Only this scenario (default: every scenario).
     #[arg(long)]
     pub scenario: Option<studies::Scenario>,
+    /// Only this mode (repeatable; default: every mode): for example
+    /// `--mode rti --mode washout` for figures of the MPC and the washout
+    /// alone.
+    #[arg(long = "mode", value_name = "MODE")]
+    pub modes: Vec<CueMode>,
     /// Controller settings.
     #[command(flatten)]
     pub controller: ControllerArgs,

@@ -216,11 +216,15 @@ pub fn run(args: &CompareCueingArgs) -> Result<String, CliError> {
         .controller
         .run(CueMode::Rti, &SettingsBuilder::default())?;
     let measure = args.metrics.apply(&mut run)?;
-    let total = presets.len() * scenarios.len() * CueMode::ALL.len();
+    // The modes asked for, in the order of `CueMode::ALL` (MPC first).
+    let modes: Vec<CueMode> = CueMode::ALL
+        .iter()
+        .copied()
+        .filter(|m| args.modes.is_empty() || args.modes.contains(m))
+        .collect();
+    let total = presets.len() * scenarios.len() * modes.len();
     let bar = progress_bar(total, "closed-loop runs");
-    let runs = compare_cueing(&presets, &scenarios, CueMode::ALL, &run, &measure, || {
-        bar.inc(1)
-    })?;
+    let runs = compare_cueing(&presets, &scenarios, &modes, &run, &measure, || bar.inc(1))?;
     bar.finish_and_clear();
     write_csv(&args.out.join("cueing.csv"), &runs)?;
     for &p in &presets {
@@ -334,16 +338,19 @@ pub fn run(args: &CompareCueingArgs) -> Result<String, CliError> {
     };
     for p in &presets {
         let rti = mean(*p, CueMode::Rti, f_rmse);
-        let _ = writeln!(
-            t,
-            "{p}: mean f rmse rti {rti:.4}, sqp {:.4}, lti {:.4} ({:+.0}% vs rti), mrp {:.4} ({:+.0}% vs rti), washout {:.4}",
-            mean(*p, CueMode::Sqp, f_rmse),
-            mean(*p, CueMode::Lti, f_rmse),
-            100.0 * (mean(*p, CueMode::Lti, f_rmse) / rti - 1.0),
-            mean(*p, CueMode::Mrp, f_rmse),
-            100.0 * (mean(*p, CueMode::Mrp, f_rmse) / rti - 1.0),
-            mean(*p, CueMode::Washout, f_rmse),
-        );
+        let means: Vec<String> = modes
+            .iter()
+            .map(|&m| {
+                let v = mean(*p, m, f_rmse);
+                match m {
+                    CueMode::Lti | CueMode::Mrp if modes.contains(&CueMode::Rti) => {
+                        format!("{m} {v:.4} ({:+.0}% vs rti)", 100.0 * (v / rti - 1.0))
+                    }
+                    _ => format!("{m} {v:.4}"),
+                }
+            })
+            .collect();
+        let _ = writeln!(t, "{p}: mean f rmse {}", means.join(", "));
     }
     let _ = writeln!(
         t,

@@ -262,6 +262,33 @@ fn compare_cueing_runs() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `--mode` (repeatable) runs only the modes named, in the MPC-first
+/// order of every mode, and their figure overlays just those.
+#[test]
+fn compare_cueing_runs_only_the_modes_asked() {
+    let dir = std::env::temp_dir().join(format!("cuegen-compare-modes-{}", std::process::id()));
+    let v = json(&[
+        "compare",
+        "cueing",
+        "--preset",
+        "hexapod",
+        "--scenario",
+        "braking",
+        "--mode",
+        "washout",
+        "--mode",
+        "rti",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let runs = v["runs"].as_array().expect("runs");
+    let modes: Vec<&str> = runs.iter().map(|r| r["mode"].as_str().unwrap()).collect();
+    assert_eq!(modes, ["rti", "washout"]);
+    assert!(dir.join("cueing_hexapod_braking.png").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// One row per horizon, all solved by Clarabel.
 #[test]
 fn bench_mpc_rows_at_20_hz() {
