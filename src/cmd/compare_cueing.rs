@@ -105,7 +105,13 @@ fn figures(
     let first = runs[0];
     let (p, s) = (first.preset, first.scenario);
     let achieved: Vec<Vec<[f64; 6]>> = runs.iter().map(|r| r.y.clone()).collect();
-    let title = format!("{s} on {p}: every mode");
+    let which = if runs.len() == CueMode::ALL.len() {
+        "every mode".to_owned()
+    } else {
+        let names: Vec<&str> = runs.iter().map(|r| r.mode.name()).collect();
+        names.join(", ")
+    };
+    let title = format!("{s} on {p}: {which}");
     figure(
         out,
         &format!("cueing_{p}_{s}"),
@@ -121,7 +127,7 @@ fn figures(
     figure(
         out,
         &format!("perceived_{p}_{s}"),
-        format!("{s} on {p}: perceived cues, every mode"),
+        format!("{s} on {p}: perceived cues, {which}"),
         runs,
         &perception.perceive(&first.y_ref, first.dt),
         &perceived,

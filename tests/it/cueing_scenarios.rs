@@ -48,7 +48,8 @@ fn corner_on_every_preset() {
     // Measured (release, this machine, default settings): rti 1.023 /
     // 1.098 / 0.224 (Ruby Space 0.765 before its hexapod had legs: the leg
     // rows keep combined poses inside the stroke), washout with each
-    // preset's global tuning 1.482 / 1.573 / 1.205 m/s² (issue 21:
+    // preset's global tuning 1.438 / 1.559 / 1.108 m/s² (issue 21: the
+    // tilt filter without wind-up, re-tuned; 1.482 / 1.573 / 1.205
     // re-tuned with its targets as constraints; 1.482 / 1.619 / 1.152 with
     // the rails' own channel, re-tuned; 1.482 / 1.635 / 1.560 with the
     // tilt reaching the platform and the legs checked, rails off;
