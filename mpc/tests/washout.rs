@@ -9,6 +9,7 @@ use std::path::Path;
 
 use common::{global_washout, REST};
 use kinematics_gen::{parse_config, Preset, Stage, Variant};
+use mpc::perception::SPECIFIC_FORCE;
 use mpc::{MotionCueing, State, Washout, WashoutSettings, WashoutSettingsBuilder};
 use studies::{simulate, tune_washout, Scenario, TuningSettings};
 
@@ -287,26 +288,32 @@ fn rest_gives_no_motion() {
     }
 }
 
-/// Peak cabin pitch and roll over a run, rad: `−asin` and `asin` of the x
+/// Cabin pitch and roll of a record, rad: `−asin` and `asin` of the x
 /// and y entries of the bottom row of `R_IB` (the hexapod's for a
 /// yaw-drive below it; turned by the drive's angle for one above it, the
 /// Sapphire Space, whose cabin tilts by a mix of the hexapod's roll and
 /// pitch when the drive has turned).
-fn peak_tilt(sim: &studies::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
+fn cabin_tilt(rec: &studies::Record, def: &kinematics_gen::Chain) -> (f64, f64) {
     let at = |n: &str| def.dofs().iter().position(|d| d.name == n);
     let stage = |k: Stage| def.stages().iter().position(|s| *s == k);
     let above = stage(Stage::YawDrive) > stage(Stage::Hexapod);
     let (phi, theta, drive) = (at("phi").unwrap(), at("theta").unwrap(), at("psi_d"));
+    let sf = rec.q[phi].sin();
+    let (st, ct) = rec.q[theta].sin_cos();
+    let row = [-st, ct * sf];
+    let (s, c) = match drive {
+        Some(i) if above => rec.q[i].sin_cos(),
+        _ => (0.0, 1.0),
+    };
+    let (x, y) = (row[0] * c + row[1] * s, -row[0] * s + row[1] * c);
+    (-x.asin(), y.asin())
+}
+
+/// Peak cabin pitch and roll over a run, rad ([`cabin_tilt`]).
+fn peak_tilt(sim: &studies::Simulation, def: &kinematics_gen::Chain) -> (f64, f64) {
     sim.records().iter().fold((0.0f64, 0.0f64), |(p, r), rec| {
-        let sf = rec.q[phi].sin();
-        let (st, ct) = rec.q[theta].sin_cos();
-        let row = [-st, ct * sf];
-        let (s, c) = match drive {
-            Some(i) if above => rec.q[i].sin_cos(),
-            _ => (0.0, 1.0),
-        };
-        let (x, y) = (row[0] * c + row[1] * s, -row[0] * s + row[1] * c);
-        (p.max(x.asin().abs()), r.max(y.asin().abs()))
+        let (pitch, roll) = cabin_tilt(rec, def);
+        (p.max(pitch.abs()), r.max(roll.abs()))
     })
 }
 
@@ -375,9 +382,12 @@ fn shipped_tuning_renders_sustained_cues() {
                         pitch >= 5f64.to_radians(),
                         format!("pitch {:.2}°", pitch.to_degrees()),
                     );
-                    // Measured (braking / long braking): hexapod 0.890 /
-                    // 0.657, Ruby Space 0.925 / 0.777, Sapphire Space
-                    // 0.888 / 0.753, moog-class 0.924 / 0.786.
+                    // Measured (braking / long braking), tables re-tuned
+                    // after the tilt filter lost its wind-up: hexapod 0.886 /
+                    // 0.630, Ruby Space 0.925 / 0.790, Sapphire Space
+                    // 0.840 / 0.687, moog-class 0.919 / 0.788 (before:
+                    // 0.890 / 0.657, 0.925 / 0.777, 0.888 / 0.753, 0.924 /
+                    // 0.786).
                     let ratio = m.rmse[0] / do_nothing;
                     check(ratio <= 0.93, format!("f_x RMSE {ratio:.3} of do-nothing"));
                 }
@@ -388,11 +398,136 @@ fn shipped_tuning_renders_sustained_cues() {
                 _ => {}
             }
             if let (Some(rails), "corner" | "lane change") = (rails, *name) {
-                // Measured (corner / lane change): Ruby Space 0.894 /
-                // 0.542, Sapphire Space 0.565 / 0.300.
+                // Measured (corner / lane change): Ruby Space 0.950 /
+                // 0.608, Sapphire Space 0.560 / 0.300 (the search's
+                // constraint, binding; before 0.894 / 0.542, 0.565 / 0.300).
                 check(rails >= 0.30, format!("rails {rails:.3} of their range"));
             }
         }
     }
     assert!(missed.is_empty(), "targets missed: {missed:#?}");
+}
+
+/// After the built-in braking comes to rest (held at rest 15 s more), the
+/// shipped tuning tilts back, on every preset at 20 Hz. From the first
+/// sample after which the reference stays within 0.3 m/s² and 0.01 rad/s
+/// of rest:
+/// - the cabin's pitch grows by at most what the tilt filter needs to stop
+///   from the tilt-rate limit `v` (`tilt_turns_back_when_its_target_falls`:
+///   `v²/(2 a)` at the acceleration limit, plus the low-pass's own coast
+///   from the pitch at that sample, plus a step);
+/// - the head's angular rate stays at or below the tilt-rate limit (3 °/s,
+///   the perception threshold);
+/// - `|f_x|` at the head never exceeds the larger of its value at that
+///   sample and the tilted share of gravity at the growth bound,
+///   `g sin(θ₀ + growth bound)`, by more than the specific-force
+///   perception threshold (0.05 m/s²): no false cue builds up at rest;
+/// - after 15 s the pitch is below 0.1° and `|f_x|` below that threshold
+///   (what is left is the translations' slow return: Sapphire Space's
+///   rails, 0.034 m/s², measured; pitch at most 0.04°).
+///
+/// Measured with the re-tuned tables: growth at rest 0.00 / 0.64 / 0.46 /
+/// 0.47° (hexapod / Ruby / Sapphire / moog-class; bounds 0.21 / 3.17 /
+/// 2.02 / 1.22°), max |ω| 0.052 / 0.032 / 0.052 / 0.032 rad/s, max |f_x|
+/// 1.67 / 1.82 / 1.62 / 1.82 m/s² (bounds 1.72 / 2.18 / 2.18 / 1.89).
+///
+/// Before the fix (a low-pass in front of a separate rate limiter, which
+/// wound up), Ruby Space's pitch kept rising at the rate limit at rest
+/// (9.7° to 15.2° from 5 to 7 s, f_x to −2.7 m/s², 0.059 rad/s at the
+/// head), and the Sapphire Space (0.060 rad/s) and moog-class (0.069
+/// rad/s) likewise.
+#[test]
+fn braking_stop_tilts_back() {
+    let dt = 0.05;
+    let g = 9.81;
+    let mut reference = Scenario::Braking.reference(dt).unwrap().samples().to_vec();
+    reference.extend(std::iter::repeat_n(REST, (15.0 / dt) as usize));
+    let rest = reference
+        .iter()
+        .rposition(|r| {
+            (r[0].abs() > 0.3 || r[1].abs() > 0.3 || (r[2] - REST[2]).abs() > 0.3)
+                || r[3..].iter().any(|w| w.abs() > 0.01)
+        })
+        .unwrap()
+        + 1;
+    let mut missed = Vec::new();
+    for &preset in Preset::ALL {
+        let def = preset.chain();
+        let plant =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
+        let s = global_washout(preset, dt);
+        let mut w = Washout::new(&def, s.clone()).unwrap();
+        let sim = simulate(
+            plant,
+            &mut w,
+            &reference,
+            &State::neutral(plant.dof()).unwrap(),
+        );
+        let m = sim.metrics();
+        assert_eq!((m.fallbacks, m.limit_violations), (0, 0), "{preset}");
+        let records = &sim.records()[rest..];
+        let a0 = cabin_tilt(&records[0], &def).0;
+        let (v, wn, accel) = (
+            s.tilt_rate_limit(),
+            s.tilt_frequency(),
+            s.tilt_acceleration_limit(),
+        );
+        let t_star = v / (wn * (v + wn * a0));
+        let coast = (-wn * t_star).exp() * (a0 + (v + wn * a0) * t_star) - a0;
+        let stopping = v * v / (2.0 * accel) + coast + v * dt;
+        let pitch: Vec<f64> = records.iter().map(|r| cabin_tilt(r, &def).0).collect();
+        let growth = pitch
+            .iter()
+            .map(|p| p - a0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let rate = records
+            .iter()
+            .map(|r| r.y[3..].iter().map(|w| w * w).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        let f_x = records.iter().map(|r| r.y[0].abs()).fold(0.0, f64::max);
+        let share = g * (a0 + stopping).sin();
+        let f_x_bound = records[0].y[0].abs().max(share) + SPECIFIC_FORCE;
+        let last = records.last().unwrap();
+        let (end_tilt, end_f_x) = (*pitch.last().unwrap(), last.y[0]);
+        println!(
+            "{preset}: at rest ({:.2} s) pitch {:.2}°, f_x {:.3}; then growth {:.3}° (bound {:.3}°), \
+             max |ω| {rate:.4} rad/s, max |f_x| {f_x:.3} (bound {f_x_bound:.3}); \
+             end pitch {:.4}°, f_x {end_f_x:.4}",
+            rest as f64 * dt,
+            a0.to_degrees(),
+            records[0].y[0],
+            growth.to_degrees(),
+            stopping.to_degrees(),
+            end_tilt.to_degrees(),
+        );
+        let mut check = |ok: bool, what: String| {
+            if !ok {
+                missed.push(format!("{preset}: {what}"));
+            }
+        };
+        check(
+            growth <= stopping,
+            format!(
+                "pitch grew {:.3}° at rest (bound {:.3}°)",
+                growth.to_degrees(),
+                stopping.to_degrees()
+            ),
+        );
+        check(
+            rate <= v * (1.0 + 1e-3),
+            format!("|ω| {rate:.4} rad/s at rest"),
+        );
+        check(
+            f_x <= f_x_bound,
+            format!("|f_x| {f_x:.3} at rest (bound {f_x_bound:.3})"),
+        );
+        check(
+            end_tilt.abs() < 0.1f64.to_radians() && end_f_x.abs() < SPECIFIC_FORCE,
+            format!(
+                "pitch {:.3}°, f_x {end_f_x:.3} after 15 s at rest",
+                end_tilt.to_degrees()
+            ),
+        );
+    }
+    assert!(missed.is_empty(), "{missed:#?}");
 }
