@@ -74,6 +74,12 @@
 //! make a step faster (its user time 1.10× the baseline's, median of five
 //! alternating pairs): the kernels are short and bound by latency and
 //! memory, not by the width of the vector unit.
+//!
+//! Later, `P − MᵀM` moved to 4 × 4 register blocks summed over `M`'s rows
+//! (`dense::subtract_gram_upper`, checked against plain products in its
+//! unit test): its share of a Sapphire Space step's instructions fell from
+//! 7.6 % to 5.4 % (callgrind, 300 steps at 20 Hz); the table above is of
+//! the earlier loops.
 #![warn(missing_docs)]
 
 mod clarabel_qp;
