@@ -66,19 +66,36 @@ impl ResolvedChain {
     /// `[mpc]` and `[washout]` tables. Fails with the file, line and field
     /// of any error.
     pub fn config(path: &Path) -> Result<Self, Error> {
+        let (text, mut chain) = Self::read_chain(path)?;
+        chain.settings = SettingsBuilder::from_config(&text, path)?;
+        chain.washout = WashoutSettingsBuilder::from_config(&text, path)?;
+        Ok(chain)
+    }
+
+    /// A configuration file's chain alone, for the commands that use no
+    /// controller (`generate`, `eval`, `legs`): its `[mpc]` and
+    /// `[washout]` tables are not read, so an error in them does not stop
+    /// such a command, and the settings are the defaults.
+    pub fn config_chain(path: &Path) -> Result<Self, Error> {
+        Ok(Self::read_chain(path)?.1)
+    }
+
+    /// The file's text and its chain with default settings.
+    fn read_chain(path: &Path) -> Result<(String, Self), Error> {
         let text = std::fs::read_to_string(path).map_err(|source| kinematics_gen::Error::Io {
             path: path.to_owned(),
             source,
         })?;
         let definition =
             kinematics_gen::parse_config(&text, path).map_err(kinematics_gen::Error::Config)?;
-        Ok(ResolvedChain {
+        let chain = ResolvedChain {
             definition,
             preset: None,
-            settings: SettingsBuilder::from_config(&text, path)?,
-            washout: WashoutSettingsBuilder::from_config(&text, path)?,
+            settings: SettingsBuilder::default(),
+            washout: WashoutSettingsBuilder::default(),
             oracle: None,
-        })
+        };
+        Ok((text, chain))
     }
 
     /// The chain's name (the preset's or the file's `name`).

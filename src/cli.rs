@@ -89,6 +89,16 @@ impl ChainSource {
             (None, None) => unreachable!("clap requires one of --preset and --config"),
         }
     }
+
+    /// The chain named, for a command that uses no controller: a
+    /// configuration file's `[mpc]` and `[washout]` tables are not read
+    /// ([`ResolvedChain::config_chain`]).
+    pub fn resolve_chain(&self) -> Result<ResolvedChain, CliError> {
+        match (&self.preset, &self.config) {
+            (None, Some(path)) => Ok(ResolvedChain::config_chain(path)?),
+            _ => self.resolve(),
+        }
+    }
 }
 
 /// An optional chain: a preset or a configuration file (default: every

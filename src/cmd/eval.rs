@@ -107,7 +107,7 @@ fn jacobian_columns(names: &[String]) -> Vec<String> {
 /// Evaluates and prints.
 pub fn run(args: &EvalArgs) -> Result<String, CliError> {
     let mut out = String::new();
-    let resolved = args.chain.resolve()?;
+    let resolved = args.chain.resolve_chain()?;
     let chain = resolved.chain(args.variant)?;
     let names: Vec<String> = chain.dof_names().iter().map(|n| (*n).to_owned()).collect();
     let q = parse_values("q", args.q.as_deref(), &names)?;

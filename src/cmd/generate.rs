@@ -6,7 +6,7 @@ use crate::output::write_file;
 
 /// Prints or writes the generated source.
 pub fn run(args: &GenerateArgs) -> Result<String, CliError> {
-    let chain = args.chain.resolve()?;
+    let chain = args.chain.resolve_chain()?;
     let source = kinematics_gen::generate_source(chain.definition(), args.variant)?;
     match &args.output {
         Some(path) => {

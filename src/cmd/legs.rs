@@ -140,7 +140,7 @@ fn plot(name: &str, w: &LegWorkspace, args: &LegsArgs) -> Result<(), CliError> {
 
 /// Computes, prints and plots the leg workspace.
 pub fn run(args: &LegsArgs) -> Result<String, CliError> {
-    let chain = args.chain.resolve()?;
+    let chain = args.chain.resolve_chain()?;
     let w = leg_workspace(&chain)?;
     let summary = summarize(chain.name(), &w);
     plot(chain.name(), &w, args)?;

@@ -430,3 +430,36 @@ fn serve_sender_flags_are_checked() {
         &[missing, "No such file"],
     );
 }
+
+/// A command that uses no controller does not read the `[mpc]` and
+/// `[washout]` tables, so their errors do not stop it; `cue`, which uses
+/// them, still names the file, line and field.
+#[test]
+fn unused_tables_do_not_stop_generate_or_eval() {
+    let chain = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/kinematics-gen/configs/hexapod.toml"
+    ))
+    .unwrap();
+    let path = temp_file(
+        "bad-tables.toml",
+        &format!(
+            "{}\n[mpc]\nbogus = 2\n",
+            chain.replace("[washout]\n", "[washout]\nbogus_key = 1\n")
+        ),
+    );
+    let p = path.to_str().unwrap();
+    for args in [
+        &["generate", "--config", p][..],
+        &["eval", "--config", p][..],
+    ] {
+        let out = cuegen(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(!out.stdout.is_empty(), "{args:?}");
+    }
+    fails_with(
+        &["cue", "--config", p, "--scenario", "braking"],
+        &[p, "mpc.bogus"],
+    );
+}
