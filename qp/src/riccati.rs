@@ -114,6 +114,14 @@ impl StageIndex {
 const MIN_STEP: f64 = 1e-10;
 const STALL_STEPS: u32 = 3;
 
+/// Iterations without the largest scaled residual (primal, dual, gap
+/// over the objective's scale) falling below 0.9 of its best, after which
+/// a solve ends as stalled (reduced accuracy if reached, else failed, and
+/// then retried cold). The terminal quadratic rows can hold the iterates
+/// in a cycle: on Ruby Space's urban drive at 100 Hz five QPs repeated
+/// one iterate every four iterations up to the iteration limit.
+const NO_PROGRESS: u32 = 20;
+
 /// Slack groups of up to this many rows are eliminated member by member
 /// (no cancellation when a row is active); larger ones (the legs') by one
 /// rank-1 update, which costs `O(columns²)` instead of `O(rows² · nnz²)`.
@@ -432,11 +440,19 @@ impl RiccatiSolver {
     fn iterate(&mut self, qp: &StageQp, deadline: Option<Instant>, warm: bool) -> Outcome {
         self.iterations = 0;
         self.start(qp, warm);
-        // Consecutive steps too short to make progress.
+        // Consecutive steps too short to make progress, and iterations
+        // since the scaled residual last fell below 0.9 of its best.
         let mut stall = 0;
+        let (mut best, mut since_best) = (f64::INFINITY, 0);
         loop {
             let (res_p, res_d, gap, mu) = self.residuals(qp);
             let obj_scale = self.objective.abs().max(1.0);
+            let merit = res_p.max(res_d).max(gap / obj_scale);
+            if merit < 0.9 * best {
+                (best, since_best) = (merit, 0);
+            } else {
+                since_best += 1;
+            }
             let tol = self.settings.tolerance;
             let finite = res_p.is_finite() && res_d.is_finite() && gap.is_finite();
             if !finite {
@@ -458,7 +474,10 @@ impl RiccatiSolver {
                 let rt = s.settings.reduced_tolerance;
                 res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
             };
-            if self.iterations >= self.settings.max_iterations || stall >= STALL_STEPS {
+            if self.iterations >= self.settings.max_iterations
+                || stall >= STALL_STEPS
+                || since_best >= NO_PROGRESS
+            {
                 return if reduced(self) {
                     Outcome::Reduced
                 } else if self.iterations >= self.settings.max_iterations {
