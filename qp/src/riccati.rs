@@ -122,6 +122,36 @@ const STALL_STEPS: u32 = 3;
 /// one iterate every four iterations up to the iteration limit.
 const NO_PROGRESS: u32 = 20;
 
+/// Whether the iterates still make progress: iterations since the
+/// largest scaled residual last fell below 0.9 of its best.
+#[derive(Clone, Copy, Debug)]
+struct Progress {
+    best: f64,
+    since_best: u32,
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Progress {
+            best: f64::INFINITY,
+            since_best: 0,
+        }
+    }
+}
+
+impl Progress {
+    /// Records an iterate's largest scaled residual; `true` once
+    /// [`NO_PROGRESS`] iterations have passed without an improvement.
+    fn stalled_after(&mut self, merit: f64) -> bool {
+        if merit < 0.9 * self.best {
+            (self.best, self.since_best) = (merit, 0);
+        } else {
+            self.since_best += 1;
+        }
+        self.since_best >= NO_PROGRESS
+    }
+}
+
 /// Slack groups of up to this many rows are eliminated member by member
 /// (no cancellation when a row is active); larger ones (the legs') by one
 /// rank-1 update, which costs `O(columns²)` instead of `O(rows² · nnz²)`.
@@ -440,19 +470,13 @@ impl RiccatiSolver {
     fn iterate(&mut self, qp: &StageQp, deadline: Option<Instant>, warm: bool) -> Outcome {
         self.iterations = 0;
         self.start(qp, warm);
-        // Consecutive steps too short to make progress, and iterations
-        // since the scaled residual last fell below 0.9 of its best.
+        // Consecutive steps too short to make progress.
         let mut stall = 0;
-        let (mut best, mut since_best) = (f64::INFINITY, 0);
+        let mut progress = Progress::default();
         loop {
             let (res_p, res_d, gap, mu) = self.residuals(qp);
             let obj_scale = self.objective.abs().max(1.0);
-            let merit = res_p.max(res_d).max(gap / obj_scale);
-            if merit < 0.9 * best {
-                (best, since_best) = (merit, 0);
-            } else {
-                since_best += 1;
-            }
+            let no_progress = progress.stalled_after(res_p.max(res_d).max(gap / obj_scale));
             let tol = self.settings.tolerance;
             let finite = res_p.is_finite() && res_d.is_finite() && gap.is_finite();
             if !finite {
@@ -476,7 +500,7 @@ impl RiccatiSolver {
             };
             if self.iterations >= self.settings.max_iterations
                 || stall >= STALL_STEPS
-                || since_best >= NO_PROGRESS
+                || no_progress
             {
                 return if reduced(self) {
                     Outcome::Reduced
@@ -1674,6 +1698,63 @@ mod tests {
             ours < 1e-14,
             "backward error of the structured step: {ours:e}"
         );
+    }
+
+    /// A QP without a feasible point (two hard rows `u ≥ 1` and `u ≤ −1`
+    /// on every input) ends as failed within a few iterations, long
+    /// before a large iteration limit.
+    #[test]
+    fn infeasible_qp_ends_as_stalled() {
+        let (m, h) = (4, 0.1);
+        let mut b = Builder::new(m, 2, 1);
+        let mut entries = Vec::new();
+        let mut rows = Vec::new();
+        for k in 0..m {
+            entries.push(
+                [(0, 1), (0, 2), (0, 0), (1, 2), (1, 0)].map(|(r, c)| b.dynamics_entry(k, r, c)),
+            );
+            rows.push([b.row(k, &[0], None), b.row(k, &[0], None)]);
+        }
+        let mut qp = b.build();
+        for k in 0..m {
+            let (f, _) = qp.dynamics_mut(k);
+            for (e, v) in entries[k].iter().zip([1.0, h, 0.5 * h * h, 1.0, h]) {
+                f[*e] = v;
+            }
+            for (id, bounds) in rows[k].into_iter().zip([(1.0, 2.0), (-2.0, -1.0)]) {
+                let (a, lo, hi) = qp.row_mut(id);
+                a[0] = 1.0;
+                (*lo, *hi) = bounds;
+            }
+            qp.add_square(k, &[(0, 1.0)], 0.0, 1.0);
+        }
+        let settings = Settings {
+            max_iterations: 1000,
+            ..Settings::default()
+        };
+        let mut s = RiccatiSolver::new(&qp, settings);
+        let outcome = s.solve(&qp, None);
+        assert!(matches!(outcome, Outcome::Failed(_)), "{outcome:?}");
+        assert!(s.iterations() < 100, "{} iterations", s.iterations());
+    }
+
+    /// The traced limit cycle (a decreasing start, then the same four
+    /// residuals over and over) stalls `NO_PROGRESS` iterations after its
+    /// best; residuals that halve every iteration never do.
+    #[test]
+    fn a_cycle_stalls_and_convergence_does_not() {
+        let mut cycle = Progress::default();
+        let start = [1e1, 1e0, 1e-2, 1e-4, 1e-5, 1.7e-6];
+        let period = [8.5e-7, 3.7e-6, 1.5e-6, 1.7e-6];
+        let merits = start.into_iter().chain(period.into_iter().cycle());
+        let stalled = merits
+            .take(200)
+            .position(|m| cycle.stalled_after(m))
+            .expect("the cycle stalls");
+        // The best is the first 8.5e-7, at position 6.
+        assert_eq!(stalled, 6 + NO_PROGRESS as usize);
+        let mut converging = Progress::default();
+        assert!((0..200).all(|i| !converging.stalled_after(0.5_f64.powi(i))));
     }
 
     /// The small QP solves.
