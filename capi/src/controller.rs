@@ -82,19 +82,26 @@ impl FallbackCode {
     /// the reason's number [`FallbackReason::code`], the live packets' too;
     /// `Other` for a number this library does not know.
     pub fn of(reason: &FallbackReason) -> Self {
-        const NAMED: [FallbackCode; 6] = [
+        match Self::from_number(i32::from(reason.code())) {
+            Some(FallbackCode::None) | None => FallbackCode::Other,
+            Some(code) => code,
+        }
+    }
+
+    /// The variant whose C value is `number`, if there is one.
+    pub fn from_number(number: i32) -> Option<Self> {
+        [
+            FallbackCode::None,
             FallbackCode::SolverFailed,
             FallbackCode::DeadlineMiss,
             FallbackCode::NonFiniteReference,
             FallbackCode::EmptyReference,
             FallbackCode::StateDimension,
             FallbackCode::UnsafeCommand,
-        ];
-        let code = i32::from(reason.code());
-        NAMED
-            .into_iter()
-            .find(|&c| c as i32 == code)
-            .unwrap_or(FallbackCode::Other)
+            FallbackCode::Other,
+        ]
+        .into_iter()
+        .find(|&c| c as i32 == number)
     }
 }
 

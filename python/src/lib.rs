@@ -239,18 +239,7 @@ impl PyCommand {
     /// …), or None.
     #[getter]
     fn fallback(&self) -> Option<&'static str> {
-        [
-            FallbackCode::SolverFailed,
-            FallbackCode::DeadlineMiss,
-            FallbackCode::NonFiniteReference,
-            FallbackCode::EmptyReference,
-            FallbackCode::StateDimension,
-            FallbackCode::UnsafeCommand,
-            FallbackCode::Other,
-        ]
-        .into_iter()
-        .find(|&c| c as i32 == self.command.fallback)
-        .and_then(FallbackCode::name)
+        FallbackCode::from_number(self.command.fallback).and_then(FallbackCode::name)
     }
 
     fn __repr__(&self) -> String {
