@@ -1704,7 +1704,7 @@ mod tests {
     /// on every input) ends as failed within a few iterations, long
     /// before a large iteration limit.
     #[test]
-    fn infeasible_qp_ends_as_stalled() {
+    fn infeasible_qp_fails_within_a_few_iterations() {
         let (m, h) = (4, 0.1);
         let mut b = Builder::new(m, 2, 1);
         let mut entries = Vec::new();
