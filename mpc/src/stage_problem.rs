@@ -779,3 +779,299 @@ fn output_pattern_col(col: usize, n: usize) -> usize {
         _ => col % n,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::Limits;
+    use crate::integrator;
+
+    const G: f64 = 9.81;
+
+    /// Linear two-DoF model `[x, θ]`: `f_x = ẍ − g θ`, `f_z = g`, `ω_y = θ̇`.
+    const ROWS: [usize; 3] = [0, 0, 4];
+    const COLS: [usize; 3] = [4, 1, 3];
+    const JAC: [f64; 3] = [1.0, -G, 1.0];
+    const Y0: [f64; 6] = [0.0, 0.0, G, 0.0, 0.0, 0.0];
+
+    /// The test QP: two DoFs, `horizon` steps on the default grid.
+    fn setup(horizon: usize, jac: &[f64]) -> (TimeGrid, Envelope, Objective, StageProblem) {
+        let limits = Limits {
+            q_min: vec![-0.3, -0.35],
+            q_max: vec![0.3, 0.35],
+            qd_min: vec![-0.5, -0.5],
+            qd_max: vec![0.5, 0.5],
+            qdd_min: vec![-5.0, -3.0],
+            qdd_max: vec![5.0, 3.0],
+        };
+        let settings = Settings::builder().horizon(horizon).build().unwrap();
+        let grid = TimeGrid::new(settings.blocks(), settings.dt());
+        let envelope = Envelope::new(&limits, &["x", "theta"], settings.dt()).unwrap();
+        let objective = Objective::new(&settings, &envelope);
+        let problem = StageProblem::new(
+            &settings, &grid, &envelope, &objective, &ROWS, &COLS, &Y0, jac, None,
+        )
+        .unwrap();
+        (grid, envelope, objective, problem)
+    }
+
+    /// Writes the initial state, references and the linearisation at rest.
+    fn write(
+        p: &mut StageProblem,
+        x0: &State,
+        u_prev: &[f64],
+        refs: &[[f64; 6]],
+        e_prev: &[f64; 6],
+        jac: &[f64],
+    ) {
+        p.set_initial_state(x0);
+        p.set_previous_input(u_prev);
+        p.set_references(refs, e_prev);
+        let rest = Trajectory::new(2, refs.len());
+        for k in 0..refs.len() {
+            p.set_stage(k, &Y0, jac, &rest);
+        }
+    }
+
+    /// The solver's solution: `z_k` and the slacks of every stage.
+    fn solution(p: &StageProblem) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        (0..=p.qp.horizon())
+            .map(|k| (p.solver.z(k).to_vec(), p.solver.slacks(k).to_vec()))
+            .unzip()
+    }
+
+    /// The QP's point of `traj` (inputs, states rolled out from `x_0`,
+    /// `u_prev` before the first input) with, per stage, the least slacks
+    /// that admit it in every row and quadratic row.
+    fn point(qp: &StageQp, traj: &Trajectory, u_prev: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let n = u_prev.len();
+        assert_eq!(qp.nz(), 4 * n);
+        let m = qp.horizon();
+        let z: Vec<Vec<f64>> = (0..=m)
+            .map(|k| {
+                let mut z = vec![0.0; 4 * n];
+                if k < m {
+                    z[..n].copy_from_slice(traj.qdd(k));
+                }
+                z[n..2 * n].copy_from_slice(traj.q(k));
+                z[2 * n..3 * n].copy_from_slice(traj.qd(k));
+                z[3 * n..].copy_from_slice(if k == 0 { u_prev } else { traj.qdd(k - 1) });
+                z
+            })
+            .collect();
+        let dot = |z: &[f64], idx: &[usize], val: &[f64]| -> f64 {
+            idx.iter().zip(val).map(|(&i, &v)| v * z[i]).sum()
+        };
+        let slacks = (0..=m)
+            .map(|k| {
+                let (rows, quads, slacks) = qp.counts(k);
+                let view = qp.probe(k);
+                let mut zeta = vec![0.0_f64; slacks];
+                for r in 0..rows {
+                    let (idx, val, lo, hi, slack) = view.row(r);
+                    if let Some((j, c)) = slack {
+                        let a = dot(&z[k], idx, val);
+                        zeta[j] = zeta[j].max((a - hi) / c).max((lo - a) / c);
+                    }
+                }
+                for q in 0..quads {
+                    let (vi, vv, v0, di, dv, e, slack) = view.quad(q);
+                    if let Some((j, c)) = slack {
+                        let w = dot(&z[k], vi, vv) + v0;
+                        zeta[j] = zeta[j].max((w * w - e - dot(&z[k], di, dv)) / c);
+                    }
+                }
+                zeta
+            })
+            .collect();
+        (z, slacks)
+    }
+
+    /// The test model's outputs along `traj`, evaluated directly.
+    fn outputs(traj: &Trajectory, horizon: usize) -> Vec<[f64; 6]> {
+        (0..horizon)
+            .map(|k| {
+                [
+                    traj.qdd(k)[0] - G * traj.q(k)[1],
+                    0.0,
+                    G,
+                    0.0,
+                    traj.qd(k)[1],
+                    0.0,
+                ]
+            })
+            .collect()
+    }
+
+    /// Solves from a moving state toward a strong sustained reference on
+    /// the growing grid (blocks of 1 to 8 steps) and
+    /// checks the solution against independent evaluations: the states
+    /// against the exact dynamics over each interval, every slack against
+    /// the least that admits the rolled-out state (the penalty is exact),
+    /// the terminal conditions, and the QP's cost against
+    /// `Objective::evaluate` on the directly evaluated outputs: equal up
+    /// to one constant (the terms without variables) at the solution and at
+    /// two other plans, and no lower than the solution's there.
+    #[test]
+    fn solution_satisfies_model_and_cost() {
+        let (grid, envelope, objective, mut problem) = setup(30, &JAC);
+        let horizon = grid.intervals();
+        assert_eq!(horizon, 8); // 1, 1, 2, 2, 4, 4, 8, 8
+        let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
+        let u_prev = [1.0, -0.5];
+        let e_prev = [0.3, 0.0, 0.0, 0.0, -0.02, 0.0];
+        let refs: Vec<[f64; 6]> = (0..horizon)
+            .map(|k| {
+                [
+                    0.5 + 0.25 * k as f64,
+                    0.0,
+                    G,
+                    0.0,
+                    0.2 - 0.03 * k as f64,
+                    0.0,
+                ]
+            })
+            .collect();
+        write(&mut problem, &x0, &u_prev, &refs, &e_prev, &JAC);
+        let (outcome, iterations) = problem.solve();
+        assert_eq!(outcome, Outcome::Solved);
+        assert!(iterations > 0);
+        let mut traj = Trajectory::new(2, horizon);
+        problem.read_inputs(&mut traj);
+        traj.rollout(&x0, &grid);
+        let (z, slacks) = solution(&problem);
+        let (z_roll, least) = point(&problem.qp, &traj, &u_prev);
+        for k in 0..=horizon {
+            for (i, (a, b)) in z[k].iter().zip(&z_roll[k]).enumerate() {
+                assert!((a - b).abs() < 1e-6, "stage {k} entry {i}: {a} vs {b}");
+            }
+            for (j, (a, b)) in slacks[k].iter().zip(&least[k]).enumerate() {
+                assert!((a - b).abs() < 1e-6, "stage {k} slack {j}: {a} vs {b}");
+            }
+        }
+        let qp_cost = |traj: &Trajectory| {
+            let (z, zeta) = point(&problem.qp, traj, &u_prev);
+            problem.qp.objective(&z, &zeta)
+        };
+        let direct = |traj: &Trajectory| {
+            objective.evaluate(
+                traj,
+                &grid,
+                &outputs(traj, horizon),
+                &refs,
+                &u_prev,
+                &e_prev,
+            )
+        };
+        let best = direct(&traj);
+        let constant = best - qp_cost(&traj);
+        let solver_cost = problem.solver.objective();
+        // The solver's own objective is the QP's at its solution.
+        let at_solution = problem.qp.objective(&z, &slacks);
+        assert!(
+            (solver_cost - at_solution).abs() < 1e-9 * best,
+            "{solver_cost} vs {at_solution}"
+        );
+        for (scale, phase) in [(0.3, 0.0), (1.0, 1.3)] {
+            let mut other = Trajectory::new(2, horizon);
+            for k in 0..horizon {
+                for i in 0..2 {
+                    let du = scale * (0.7 * k as f64 + phase + i as f64).sin();
+                    other.qdd_mut(k)[i] = traj.qdd(k)[i] + du;
+                }
+            }
+            other.rollout(&x0, &grid);
+            let (qp, exact) = (qp_cost(&other) + constant, direct(&other));
+            assert!((qp - exact).abs() < 1e-9 * exact, "{qp} vs {exact}");
+            assert!(exact > best, "{exact} vs the optimum {best}");
+        }
+        for i in 0..2 {
+            let b = envelope.qp_bounds(i);
+            let (q, qd) = (traj.q(horizon)[i], traj.qd(horizon)[i]);
+            assert!(qd * qd <= 2.0 * b.brake_up * (b.q.1 - q) + 1e-6);
+            assert!(qd * qd <= 2.0 * b.brake_down * (q - b.q.0) + 1e-6);
+        }
+    }
+
+    /// The state-bound slack `ξ` of DoF `i` at node `k ≥ 1` in `slacks`.
+    fn state_slack(p: &StageProblem, slacks: &[Vec<f64>], k: usize, i: usize) -> f64 {
+        let (_, velocity) = p.state_rows[(k - 1) * p.n + i];
+        let (j, _) = p.qp.row_slack(velocity).expect("state rows are soft");
+        slacks[k][j]
+    }
+
+    /// From a state the hard bounds cannot hold (x at 0.29 m moving out at
+    /// 0.5 m/s: braking at 5 m/s² needs 0.025 m, the QP bound is 0.2999 m)
+    /// the QP still solves, brakes x at full
+    /// deceleration and pays slack only where it must: at node 1 the
+    /// position bound is exceeded by exactly what full braking cannot avoid
+    /// (checked against the exact step), no slack appears on θ, whose
+    /// bounds hold, and every slack is the one `Objective::slack` computes
+    /// from the state (bounds and, at the last node, the stoppability
+    /// conditions).
+    #[test]
+    fn unreachable_bounds_cost_slack_not_infeasibility() {
+        let (grid, envelope, objective, mut problem) = setup(10, &JAC);
+        let m = grid.intervals();
+        let x0 = State::new(&[0.29, 0.0], &[0.5, 0.0]).unwrap();
+        write(&mut problem, &x0, &[0.0; 2], &vec![Y0; m], &[0.0; 6], &JAC);
+        assert_eq!(problem.solve().0, Outcome::Solved);
+        let mut traj = Trajectory::new(2, m);
+        problem.read_inputs(&mut traj);
+        let bounds = envelope.qp_bounds(0);
+        assert!(
+            (traj.qdd(0)[0] - bounds.qdd.0).abs() < 1e-5,
+            "{}",
+            traj.qdd(0)[0]
+        );
+        let (_, slacks) = solution(&problem);
+        let (q1, _) = integrator::step(0.29, 0.5, bounds.qdd.0, grid.duration(0));
+        let (sq, _, _) = envelope.half_ranges(0);
+        let excess = (q1 - bounds.q.1) / sq;
+        assert!(excess > 0.0);
+        let xi = state_slack(&problem, &slacks, 1, 0);
+        assert!((xi - excess).abs() < 1e-5, "{xi} vs {excess}");
+        for k in 1..=m {
+            assert!(state_slack(&problem, &slacks, k, 1).abs() < 1e-6, "");
+        }
+        // At the optimum every slack is the smallest that admits the
+        // rolled-out state, which is what the nonlinear cost charges.
+        traj.rollout(&x0, &grid);
+        for k in 1..=m {
+            for i in 0..2 {
+                let needed = objective.slack(i, traj.q(k)[i], traj.qd(k)[i], k == m);
+                let xi = state_slack(&problem, &slacks, k, i);
+                assert!(
+                    (xi - needed).abs() < 1e-5,
+                    "node {k} dof {i}: {xi} vs {needed}"
+                );
+            }
+        }
+    }
+
+    /// Updating the data in place (after a first solve) gives the same
+    /// solution as a QP built with that Jacobian from the start: the
+    /// structure is fixed and nothing is dropped.
+    #[test]
+    fn in_place_update_matches_fresh_build() {
+        let tolerance = 1e-5;
+        let (grid, _, _, mut updated) = setup(10, &JAC);
+        let m = grid.intervals();
+        let x0 = State::new(&[0.0, 0.1], &[0.2, 0.0]).unwrap();
+        let jac = [1.0, -9.0, 0.8];
+        let r = [0.8, 0.0, G, 0.0, 0.0, 0.0];
+        let mut fresh = setup(10, &jac).3;
+        updated.solve();
+        for p in [&mut updated, &mut fresh] {
+            write(p, &x0, &[0.0; 2], &vec![r; m], &[0.0; 6], &jac);
+            assert_eq!(p.solve().0, Outcome::Solved);
+        }
+        let (mut a, mut b) = (Trajectory::new(2, m), Trajectory::new(2, m));
+        updated.read_inputs(&mut a);
+        fresh.read_inputs(&mut b);
+        let diff = a.max_input_change(&b, &[1.0, 1.0]);
+        // Both are solved to 1e-7 from different starts; a misplaced
+        // entry would change inputs by O(0.1).
+        assert!(diff < tolerance, "{diff}");
+    }
+}

@@ -54,17 +54,17 @@ impl Layout {
         }
     }
 
-    /// Clarabel's data for the current values of `qp`.
-    fn emit(&self, qp: &StageQp) -> Emitted {
+    /// Writes Clarabel's data for the current values of `qp` into `e`
+    /// (its buffers reused: no allocation once they have grown).
+    fn emit(&self, qp: &StageQp, e: &mut Emitted) {
         let nz = qp.nz();
-        let mut e = Emitted {
-            p: Vec::new(),
-            a: Vec::new(),
-            q: vec![0.0; self.vars],
-            b: Vec::new(),
-            cones: Vec::new(),
-            constant: 0.0,
-        };
+        e.p.clear();
+        e.a.clear();
+        e.q.clear();
+        e.q.resize(self.vars, 0.0);
+        e.b.clear();
+        e.cones.clear();
+        e.constant = 0.0;
         let x0 = &qp.x0;
         // Cost.
         for (k, s) in qp.stages.iter().enumerate() {
@@ -103,10 +103,10 @@ impl Layout {
             let row0 = e.b.len();
             e.b.extend_from_slice(&s.offset);
             for r in 0..qp.nx {
-                push(&mut e, row0 + r, k + 1, qp.nu + r, 1.0);
+                push(e, row0 + r, k + 1, qp.nu + r, 1.0);
             }
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
-                push(&mut e, row0 + r, k, c, -v);
+                push(e, row0 + r, k, c, -v);
             }
         }
         let zero_rows = e.b.len();
@@ -118,7 +118,7 @@ impl Layout {
                     let r = e.b.len();
                     e.b.push(bound);
                     for (&i, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
-                        push(&mut e, r, k, i, sign * v);
+                        push(e, r, k, i, sign * v);
                     }
                     if let Some((j, c)) = row.slack {
                         e.a.push((r, self.zeta[k] + j, -c));
@@ -139,11 +139,11 @@ impl Layout {
                 let r = e.b.len();
                 e.b.extend_from_slice(&[q.e + 1.0, 2.0 * q.v0, q.e - 1.0]);
                 for (&i, &v) in s.index[q.d.range()].iter().zip(&s.value[q.d.range()]) {
-                    push(&mut e, r, k, i, -v);
-                    push(&mut e, r + 2, k, i, -v);
+                    push(e, r, k, i, -v);
+                    push(e, r + 2, k, i, -v);
                 }
                 for (&i, &v) in s.index[q.v.range()].iter().zip(&s.value[q.v.range()]) {
-                    push(&mut e, r + 1, k, i, -2.0 * v);
+                    push(e, r + 1, k, i, -2.0 * v);
                 }
                 if let Some((j, c)) = q.slack {
                     e.a.push((r, self.zeta[k] + j, -c));
@@ -152,7 +152,6 @@ impl Layout {
                 e.cones.push(SupportedConeT::SecondOrderConeT(3));
             }
         }
-        e
     }
 }
 
@@ -164,13 +163,13 @@ pub struct ClarabelStageSolver {
     a_pos: Vec<usize>,
     p_nz: Vec<f64>,
     a_nz: Vec<f64>,
-    q: Vec<f64>,
-    b: Vec<f64>,
-    constant: f64,
+    /// The last emitted data.
+    emitted: Emitted,
 }
 
 /// The values of Clarabel's data, written in one fixed order: the
 /// positions of the triplets are recorded at set-up and reused.
+#[derive(Default)]
 struct Emitted {
     p: Vec<(usize, usize, f64)>,
     a: Vec<(usize, usize, f64)>,
@@ -195,7 +194,8 @@ impl ClarabelStageSolver {
             vars += qp.stages[k].penalties.len();
         }
         let layout = Layout { first, zeta, vars };
-        let e = layout.emit(qp);
+        let mut e = Emitted::default();
+        layout.emit(qp, &mut e);
         let (mut p, mut a) = (Triplets::default(), Triplets::default());
         for &(r, c, v) in &e.p {
             p.push(r, c, v);
@@ -219,15 +219,14 @@ impl ClarabelStageSolver {
             a_nz: a_matrix.nzval,
             p_pos,
             a_pos,
-            q: e.q,
-            b: e.b,
-            constant: e.constant,
+            emitted: e,
         })
     }
 
     /// Solves `qp` (same structure as at set-up, current values).
     pub fn solve(&mut self, qp: &StageQp, deadline: Option<Instant>) -> (Outcome, u32) {
-        let e = self.layout.emit(qp);
+        self.layout.emit(qp, &mut self.emitted);
+        let e = &self.emitted;
         self.p_nz.fill(0.0);
         for (t, &(_, _, v)) in e.p.iter().enumerate() {
             self.p_nz[self.p_pos[t]] += v;
@@ -236,10 +235,7 @@ impl ClarabelStageSolver {
         for (t, &(_, _, v)) in e.a.iter().enumerate() {
             self.a_nz[self.a_pos[t]] += v;
         }
-        self.q = e.q;
-        self.b = e.b;
-        self.constant = e.constant;
-        if !self.solver.update_p(&self.p_nz) || !self.solver.update(&self.a_nz, &self.b, &self.q) {
+        if !self.solver.update_p(&self.p_nz) || !self.solver.update(&self.a_nz, &e.b, &e.q) {
             return (Outcome::Failed(crate::QpFailure::Numerical), 0);
         }
         self.solver.solve(deadline)
@@ -258,6 +254,12 @@ impl ClarabelStageSolver {
         }
     }
 
+    /// The solution's input `u_k` (`k` below the horizon).
+    pub fn input(&self, qp: &StageQp, k: usize) -> &[f64] {
+        let first = self.layout.first[k];
+        &self.solver.x()[first..first + qp.nu]
+    }
+
     /// The solution's slacks of stage `k`.
     pub fn slacks(&self, qp: &StageQp, k: usize) -> &[f64] {
         let n = qp.stages[k].penalties.len();
@@ -267,6 +269,6 @@ impl ClarabelStageSolver {
     /// The objective of the solution, with the constant terms of `x_0`
     /// (comparable with [`crate::RiccatiSolver::objective`]).
     pub fn objective(&self) -> f64 {
-        self.solver.objective_value() + self.constant
+        self.solver.objective_value() + self.emitted.constant
     }
 }

@@ -326,6 +326,11 @@ impl StageQp {
         (&mut s.value[row.a.range()], &mut row.lo, &mut row.hi)
     }
 
+    /// A row's slack (its local index and coefficient), if it has one.
+    pub fn row_slack(&self, id: RowId) -> SlackRef {
+        self.stages[id.stage as usize].rows[id.index as usize].slack
+    }
+
     /// A quadratic row's `v`, `d` values and constants `(v0, e)`.
     pub fn quad_mut(&mut self, id: QuadId) -> QuadMut<'_> {
         let s = &mut self.stages[id.stage as usize];
