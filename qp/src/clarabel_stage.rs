@@ -254,12 +254,6 @@ impl ClarabelStageSolver {
         }
     }
 
-    /// The solution's input `u_k` (`k` below the horizon).
-    pub fn input(&self, qp: &StageQp, k: usize) -> &[f64] {
-        let first = self.layout.first[k];
-        &self.solver.x()[first..first + qp.nu]
-    }
-
     /// The solution's slacks of stage `k`.
     pub fn slacks(&self, qp: &StageQp, k: usize) -> &[f64] {
         let n = qp.stages[k].penalties.len();
