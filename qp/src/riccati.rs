@@ -122,6 +122,17 @@ const STALL_STEPS: u32 = 3;
 /// one iterate every four iterations up to the iteration limit.
 const NO_PROGRESS: u32 = 20;
 
+/// Iterations without progress (as for [`NO_PROGRESS`]) after which a
+/// solve that has reached the reduced tolerance ends as reduced: such QPs
+/// were going to end reduced anyway, after the full [`NO_PROGRESS`]. On
+/// every preset and drive at 100 Hz the same QPs end reduced, 0 steps
+/// fall back and the f RMSE is equal to three digits, and the longest
+/// QPs end 12–15 iterations sooner (Sapphire Space urban 44 → 29,
+/// braking 38 → 26; Ruby Space urban 41 → 26). Fewer than
+/// [`NO_PROGRESS`] without the reduced tolerance (12, 8) made retries
+/// cold fail too: fallbacks on Ruby Space (12) and on every preset (8).
+const SETTLED_NO_PROGRESS: u32 = 5;
+
 /// Whether the iterates still make progress: iterations since the
 /// largest scaled residual last fell below 0.9 of its best.
 #[derive(Clone, Copy, Debug)]
@@ -149,6 +160,12 @@ impl Progress {
             self.since_best += 1;
         }
         self.since_best >= NO_PROGRESS
+    }
+
+    /// Whether [`SETTLED_NO_PROGRESS`] iterations have passed without an
+    /// improvement.
+    fn settled(&self) -> bool {
+        self.since_best >= SETTLED_NO_PROGRESS
     }
 }
 
@@ -501,6 +518,7 @@ impl RiccatiSolver {
             if self.iterations >= self.settings.max_iterations
                 || stall >= STALL_STEPS
                 || no_progress
+                || (progress.settled() && reduced(self))
             {
                 return if reduced(self) {
                     Outcome::Reduced
@@ -1740,7 +1758,8 @@ mod tests {
 
     /// The traced limit cycle (a decreasing start, then the same four
     /// residuals over and over) stalls `NO_PROGRESS` iterations after its
-    /// best; residuals that halve every iteration never do.
+    /// best and has settled `SETTLED_NO_PROGRESS` after it; residuals that
+    /// halve every iteration do neither.
     #[test]
     fn a_cycle_stalls_and_convergence_does_not() {
         let mut cycle = Progress::default();
@@ -1753,8 +1772,20 @@ mod tests {
             .expect("the cycle stalls");
         // The best is the first 8.5e-7, at position 6.
         assert_eq!(stalled, 6 + NO_PROGRESS as usize);
+        let mut settling = Progress::default();
+        let settled = start
+            .into_iter()
+            .chain(period.into_iter().cycle())
+            .take(200)
+            .position(|m| {
+                settling.stalled_after(m);
+                settling.settled()
+            });
+        assert_eq!(settled, Some(6 + SETTLED_NO_PROGRESS as usize));
         let mut converging = Progress::default();
-        assert!((0..200).all(|i| !converging.stalled_after(0.5_f64.powi(i))));
+        assert!(
+            (0..200).all(|i| !converging.stalled_after(0.5_f64.powi(i)) && !converging.settled())
+        );
     }
 
     /// The small QP solves.
