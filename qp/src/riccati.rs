@@ -126,9 +126,9 @@ const NO_PROGRESS: u32 = 20;
 /// solve that has reached the reduced tolerance ends as reduced: such QPs
 /// were going to end reduced anyway, after the full [`NO_PROGRESS`]. On
 /// every preset and drive at 100 Hz the same QPs end reduced, 0 steps
-/// fall back and the f RMSE is equal to three digits, and the longest
-/// QPs end 12–15 iterations sooner (Sapphire Space urban 44 → 29,
-/// braking 38 → 26; Ruby Space urban 41 → 26). Fewer than
+/// fall back and the f RMSE is equal to three digits, and the QPs that
+/// end reduced end 12–15 iterations sooner (Sapphire Space urban 34–44 →
+/// 21–29, braking 38 → 26; Ruby Space urban 40–41 → 25–26). Fewer than
 /// [`NO_PROGRESS`] without the reduced tolerance (12, 8) made retries
 /// cold fail too: fallbacks on Ruby Space (12) and on every preset (8).
 const SETTLED_NO_PROGRESS: u32 = 5;
