@@ -30,7 +30,7 @@ pub fn median_p99(samples: &mut [f64]) -> (f64, f64) {
 }
 
 /// Seeded states within the chain's limits: (q, qd, qdd) per state.
-fn states(chain: &kinematics_gen::Chain) -> Vec<[Vec<f64>; 3]> {
+fn states(chain: &kinematics_gen::ChainDef) -> Vec<[Vec<f64>; 3]> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x5eed);
     // Uniform in [0, 1) from 53 random bits.
     let mut unit = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
@@ -85,7 +85,7 @@ pub struct EvalTiming {
 /// Times `chain` (of `def`, in `variant`) for about `seconds` per function.
 pub fn time_chain(
     chain: &LoadedChain,
-    def: &kinematics_gen::Chain,
+    def: &kinematics_gen::ChainDef,
     variant: Variant,
     seconds: f64,
 ) -> EvalTiming {

@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use kinematics_gen::{Chain as ChainDef, Preset, Variant};
-use mpc::{Chain, Legs, Limits, Outputs, RuntimeChain, SettingsBuilder, WashoutSettingsBuilder};
+use kinematics_gen::{ChainDef, Preset, RuntimeChain, Variant};
+use mpc::{Chain, Legs, Limits, Outputs, SettingsBuilder, WashoutSettingsBuilder};
 use studies::Scenario;
 
 use crate::error::Error;

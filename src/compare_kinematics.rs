@@ -10,7 +10,7 @@
 
 use std::sync::Mutex;
 
-use kinematics_gen::{Chain, DofKind, Stage, Variant};
+use kinematics_gen::{ChainDef, DofKind, Stage, Variant};
 use mpc::perception::{ROTATION_RATE, SPECIFIC_FORCE};
 use mpc::Chain as _;
 use rayon::prelude::*;
@@ -98,7 +98,7 @@ pub struct Sweep {
 
 /// Forcing with the DoFs in `swept` at amplitude `amp` (rad), other
 /// rotations at 10° and translations at their full position limit.
-fn forcing(chain: &Chain, swept: &[usize], amp: f64) -> Sinusoids {
+fn forcing(chain: &ChainDef, swept: &[usize], amp: f64) -> Sinusoids {
     let n = chain.dofs().len();
     let amplitude = chain
         .dofs()

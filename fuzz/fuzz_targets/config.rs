@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use kinematics_gen::{parse_config, Chain, TapeChain, Variant};
+use kinematics_gen::{ChainDef, TapeChain, Variant, parse_config};
 use libfuzzer_sys::fuzz_target;
 
 /// Chains with more DoFs than this are checked for validity but not
@@ -40,7 +40,7 @@ fuzz_target!(|data: &[u8]| {
     }
 });
 
-fn check_chain(chain: &Chain) {
+fn check_chain(chain: &ChainDef) {
     assert!(!chain.stages().is_empty());
     for dof in chain.dofs() {
         let l = dof.limits;

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use quote::quote;
 
-use crate::chain::Chain;
+use crate::chain::ChainDef;
 use crate::config::load_config;
 use crate::error::Error;
 use crate::generate::{module_ident, module_tokens};
@@ -42,7 +42,7 @@ use crate::variant::Variant;
 /// (`examples/custom-chain` in the cuegen repository is such a crate.)
 #[derive(Clone, Debug, Default)]
 pub struct Builder {
-    chains: Vec<Chain>,
+    chains: Vec<ChainDef>,
     configs: Vec<PathBuf>,
     variants: Option<Vec<Variant>>,
     out_dir: Option<PathBuf>,
@@ -68,7 +68,7 @@ impl Builder {
     }
 
     /// Adds a chain built in code.
-    pub fn chain(&mut self, chain: Chain) -> &mut Self {
+    pub fn chain(&mut self, chain: ChainDef) -> &mut Self {
         self.chains.push(chain);
         self
     }

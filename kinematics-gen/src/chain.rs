@@ -69,8 +69,8 @@ pub struct Dof {
 ///
 /// # Example
 /// ```
-/// use kinematics_gen::{Chain, DofLimits, Stage};
-/// let chain = Chain::builder("rail-hexapod")
+/// use kinematics_gen::{ChainDef, DofLimits, Stage};
+/// let chain = ChainDef::builder("rail-hexapod")
 ///     .stage(Stage::Prismatic { name: "rail".into(), axis: [1.0, 0.0, 0.0] })
 ///     .stage(Stage::Hexapod)
 ///     .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
@@ -81,7 +81,7 @@ pub struct Dof {
 /// assert_eq!(chain.dofs()[0].name, "rail");
 /// ```
 #[derive(Clone, Debug, PartialEq)]
-pub struct Chain {
+pub struct ChainDef {
     name: String,
     stages: Vec<Stage>,
     dofs: Vec<Dof>,
@@ -97,7 +97,7 @@ pub struct Chain {
 /// angles are singular at ±90°.
 pub const MAX_PITCH: f64 = std::f64::consts::FRAC_PI_2;
 
-impl Chain {
+impl ChainDef {
     /// A builder for a chain named `name`.
     pub fn builder(name: &str) -> ChainBuilder {
         ChainBuilder {
@@ -138,7 +138,7 @@ impl Chain {
     }
 
     /// Where DoF `dof` (in `q` order) sits: the index of its stage in
-    /// [`Chain::stages`] and its index among that stage's DoFs (the order of
+    /// [`ChainDef::stages`] and its index among that stage's DoFs (the order of
     /// [`Stage::dofs`], e.g. 3 for a hexapod's `phi`, however it is named).
     ///
     /// # Panics
@@ -179,8 +179,8 @@ impl Chain {
     ///
     /// # Example
     /// ```
-    /// use kinematics_gen::{Chain, DofLimits, Stage};
-    /// let chain = Chain::builder("rail")
+    /// use kinematics_gen::{ChainDef, DofLimits, Stage};
+    /// let chain = ChainDef::builder("rail")
     ///     .stage(Stage::Prismatic { name: "x".into(), axis: [1.0, 0.0, 0.0] })
     ///     .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
     ///     .build()
@@ -281,7 +281,7 @@ impl Chain {
     }
 }
 
-/// Builder of a [`Chain`]; `build` validates everything.
+/// Builder of a [`ChainDef`]; `build` validates everything.
 #[derive(Clone, Debug)]
 pub struct ChainBuilder {
     name: String,
@@ -360,7 +360,7 @@ impl ChainBuilder {
     }
 
     /// Validates and builds the chain.
-    pub fn build(self) -> Result<Chain, ChainError> {
+    pub fn build(self) -> Result<ChainDef, ChainError> {
         if self.stages.is_empty() {
             return Err(ChainError::NoStages);
         }
@@ -458,7 +458,7 @@ impl ChainBuilder {
         } else if self.hexapod_limits == HexapodLimits::Legs {
             return Err(ChainError::LegLimitsWithoutGeometry);
         }
-        Ok(Chain {
+        Ok(ChainDef {
             name: self.name,
             stages: self.stages,
             dofs,

@@ -60,7 +60,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::chain::{Chain, DofLimits, Range};
+use crate::chain::{ChainDef, DofLimits, Range};
 use crate::error::{ChainError, ConfigError, Error};
 use crate::legs::HexapodGeometry;
 use crate::stage::{DofKind, Stage};
@@ -211,130 +211,13 @@ impl Source<'_> {
     fn error(&self, span: Span<usize>, field: &str, message: impl Into<String>) -> ConfigError {
         ConfigError::at(self.file, self.text, span.start, field, message)
     }
-
-    /// A TOML deserialisation error, at its span, with the dotted path of
-    /// the field there (or of the missing one).
-    fn toml_error(&self, e: &toml::de::Error) -> ConfigError {
-        let span = e.span().unwrap_or(0..0);
-        let message = e.message().trim();
-        let missing = message
-            .strip_prefix("missing field `")
-            .and_then(|m| m.split('`').next());
-        self.error(span.clone(), &self.field_at(span.start, missing), message)
-    }
-
-    /// The dotted path of the field at `offset`: the table header above it
-    /// (`stages[1]` for the second `[[stages]]`), the key of its line and the
-    /// key inside an inline table. With `missing`, the path of the table
-    /// that lacks the field `missing`, then `missing`.
-    fn field_at(&self, offset: usize, missing: Option<&str>) -> String {
-        let start = offset.min(self.text.len());
-        let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = self.text[start..]
-            .find('\n')
-            .map_or(self.text.len(), |i| start + i);
-        let line = &self.text[line_start..line_end];
-        let head = &self.text[line_start..start];
-        let mut path: Vec<String> = self.table_at(line_end).into_iter().collect();
-        // A missing field is reported at the start of its table: a header,
-        // an inline table, or (for the root) the first key.
-        let table_start = missing.is_some() && head.trim().is_empty();
-        if !line.trim_start().starts_with('[') && !table_start {
-            if let Some((key, _)) = line.split_once('=') {
-                path.push(key.trim().to_owned());
-            }
-            if let Some(open) = head.rfind('{') {
-                let entry = head[open + 1..].rsplit(',').next().unwrap_or_default();
-                let inline = match entry.split_once('=') {
-                    Some((key, _)) => key.trim(),
-                    None => {
-                        let rest = &self.text[start..];
-                        let end = rest
-                            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-                            .unwrap_or(rest.len());
-                        &rest[..end]
-                    }
-                };
-                if !inline.is_empty() {
-                    path.push(inline.to_owned());
-                }
-            }
-        }
-        path.extend(missing.map(str::to_owned));
-        path.join(".")
-    }
-
-    /// The table header at or above the line that ends at `line_end`, with
-    /// the index of an array of tables (`stages[2]`).
-    fn table_at(&self, line_end: usize) -> Option<String> {
-        // A header is `[key]` or `[[key]]`; lines of a multi-line array
-        // (`[0.1, 0.2, 0.0],`) start with `[` too, but not with a key.
-        let is_header = |l: &str| {
-            let inner = l.trim_start_matches('[').trim_end_matches(']').trim();
-            l.starts_with('[')
-                && l.ends_with(']')
-                && inner.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_' || c == '"')
-                && inner
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "_-.\" ".contains(c))
-        };
-        let headers = self.text[..line_end]
-            .lines()
-            .map(|l| l.split('#').next().unwrap_or_default().trim())
-            .filter(|l| is_header(l));
-        let last = headers.clone().next_back()?;
-        let name = last.trim_matches(|c| c == '[' || c == ']').trim();
-        if last.starts_with("[[") {
-            let index = headers.filter(|l| *l == last).count() - 1;
-            Some(format!("{name}[{index}]"))
-        } else {
-            Some(name.to_owned())
-        }
-    }
-}
-
-impl ConfigError {
-    /// The error `message` about `field` at byte `offset` of the
-    /// configuration `text` read from `file` (line and column counted from
-    /// the text).
-    ///
-    /// # Example
-    /// ```
-    /// use std::path::Path;
-    /// let e = kinematics_gen::ConfigError::at(Path::new("a.toml"), "x = 1\ny = 2\n", 10, "y", "too big");
-    /// assert_eq!(e.to_string(), "a.toml:2:5: y: too big");
-    /// ```
-    pub fn at(
-        file: &Path,
-        text: &str,
-        offset: usize,
-        field: &str,
-        message: impl Into<String>,
-    ) -> ConfigError {
-        let start = offset.min(text.len());
-        let before = &text[..start];
-        ConfigError {
-            file: file.to_owned(),
-            line: before.matches('\n').count() + 1,
-            column: before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1,
-            field: field.to_owned(),
-            message: message.into(),
-        }
-    }
-
-    /// The error of deserialising the configuration `text` read from
-    /// `file`, located, with the dotted path of the field it is about
-    /// (`mpc.weights.input`).
-    pub fn from_toml(file: &Path, text: &str, error: &toml::de::Error) -> ConfigError {
-        Source { file, text }.toml_error(error)
-    }
 }
 
 /// Parses a configuration file.
 ///
 /// Every error names the file, line, column and field and says what is
 /// wrong.
-pub fn load_config(path: &Path) -> Result<Chain, Error> {
+pub fn load_config(path: &Path) -> Result<ChainDef, Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_owned(),
         source,
@@ -361,10 +244,11 @@ pub fn load_config(path: &Path) -> Result<Chain, Error> {
 /// assert_eq!(err.line, 6);
 /// assert!(err.to_string().starts_with("yaw.toml:6:"), "{err}");
 /// ```
-pub fn parse_config(text: &str, file: &Path) -> Result<Chain, ConfigError> {
+pub fn parse_config(text: &str, file: &Path) -> Result<ChainDef, ConfigError> {
     let src = Source { file, text };
-    let raw: RawConfig = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
-    let mut builder = Chain::builder(raw.name.get_ref());
+    let raw: RawConfig =
+        toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
+    let mut builder = ChainDef::builder(raw.name.get_ref());
     let mut stage_kinds = Vec::new();
     for (k, st) in raw.stages.get_ref().iter().enumerate() {
         let field = |f: &str| format!("stages[{k}].{f}");

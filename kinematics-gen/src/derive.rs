@@ -17,7 +17,7 @@
 
 use codegen::{Expr, Graph};
 
-use crate::chain::Chain;
+use crate::chain::ChainDef;
 use crate::stage::{Axis, Stage, Step};
 use crate::variant::Variant;
 
@@ -264,7 +264,7 @@ fn propagate<'g>(
 /// ```
 pub fn derive<'g>(
     g: &'g Graph,
-    chain: &Chain,
+    chain: &ChainDef,
     variant: Variant,
     s: &Symbols<'g>,
 ) -> Kinematics<'g> {
@@ -327,7 +327,11 @@ fn time_derivative<'g>(g: &'g Graph, e: Expr<'g>, s: &Symbols<'g>) -> Expr<'g> {
 /// let neutral = chain.hexapod_geometry().unwrap().leg_lengths(&[0.0; 6]);
 /// assert!((legs.length[0].eval(&[0.0; 18]) - neutral[0]).abs() < 1e-15);
 /// ```
-pub fn derive_legs<'g>(g: &'g Graph, chain: &Chain, s: &Symbols<'g>) -> Option<LegKinematics<'g>> {
+pub fn derive_legs<'g>(
+    g: &'g Graph,
+    chain: &ChainDef,
+    s: &Symbols<'g>,
+) -> Option<LegKinematics<'g>> {
     let geometry = chain.hexapod_geometry()?;
     let stage = chain.stages().iter().position(|st| *st == Stage::Hexapod)?;
     let zero = g.constant(0.0);

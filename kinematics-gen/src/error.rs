@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+pub use cuegen_runtime::ConfigError;
+
 /// A chain definition that is not valid.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -154,22 +156,6 @@ pub enum ChainError {
         /// The value given.
         value: f64,
     },
-}
-
-/// An error in a configuration file, located by file, line and column.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{}:{line}:{column}: {field}: {message}", file.display())]
-pub struct ConfigError {
-    /// The file.
-    pub file: PathBuf,
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// Dotted path of the field (`stages[2].limits.phi.position`).
-    pub field: String,
-    /// What is wrong and what would be valid.
-    pub message: String,
 }
 
 /// Any failure of the build-script API.

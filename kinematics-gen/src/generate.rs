@@ -4,7 +4,7 @@ use codegen::{f64_tokens, Function, Graph, JacobianMode, SparsityPattern};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::chain::Chain;
+use crate::chain::ChainDef;
 use crate::derive::{derive, derive_legs, Symbols};
 use crate::error::Error;
 use crate::legs::HexapodGeometry;
@@ -35,7 +35,7 @@ pub(crate) struct Functions<'g> {
 }
 
 /// Derives `chain` in `variant` and defines its functions over `g`.
-pub(crate) fn functions<'g>(g: &'g Graph, chain: &Chain, variant: Variant) -> Functions<'g> {
+pub(crate) fn functions<'g>(g: &'g Graph, chain: &ChainDef, variant: Variant) -> Functions<'g> {
     let s = Symbols::new(g, chain.dofs().len());
     let k = derive(g, chain, variant, &s);
     let state = |f: Function<'g>| f.input("q", &s.q).input("qd", &s.qd).input("qdd", &s.qdd);
@@ -84,7 +84,7 @@ pub(crate) struct LegFunctions<'g> {
 /// The leg functions of `chain` over `g`, or `None` without a hexapod
 /// geometry. They do not depend on the variant; built in a graph of their
 /// own, they are the same code in every variant.
-pub(crate) fn leg_functions<'g>(g: &'g Graph, chain: &Chain) -> Option<LegFunctions<'g>> {
+pub(crate) fn leg_functions<'g>(g: &'g Graph, chain: &ChainDef) -> Option<LegFunctions<'g>> {
     let s = Symbols::new(g, chain.dofs().len());
     let legs = derive_legs(g, chain, &s)?;
     let jac = g.jacobian(&legs.length, &s.q, JacobianMode::Auto);
@@ -113,7 +113,7 @@ fn f64_array(values: impl IntoIterator<Item = f64>) -> TokenStream {
 
 /// The items of the generated module of `chain` in `variant` (without the
 /// enclosing `mod`).
-pub(crate) fn module_tokens(chain: &Chain, variant: Variant) -> Result<TokenStream, Error> {
+pub(crate) fn module_tokens(chain: &ChainDef, variant: Variant) -> Result<TokenStream, Error> {
     let g = Graph::new();
     let f = functions(&g, chain, variant);
     let dofs = chain.dofs();
@@ -437,7 +437,7 @@ fn leg_impl() -> TokenStream {
 /// assert!(src.contains("pub static CHAIN: CrpChain = CrpChain;"));
 /// assert!(src.contains(r#"pub const DOF_NAMES: [&str; DOF] = ["x_h", "y_h", "z_h", "phi", "theta", "psi"];"#));
 /// ```
-pub fn generate_source(chain: &Chain, variant: Variant) -> Result<String, Error> {
+pub fn generate_source(chain: &ChainDef, variant: Variant) -> Result<String, Error> {
     Ok(codegen::format_file(module_tokens(chain, variant)?)?)
 }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use strum::{Display, EnumString, IntoStaticStr, VariantArray, VariantNames};
 
-use crate::chain::Chain;
+use crate::chain::ChainDef;
 use crate::config::parse_config;
 
 /// A built-in motion system.
@@ -75,7 +75,7 @@ impl Preset {
     }
 
     /// The chain of the preset.
-    pub fn chain(self) -> Chain {
+    pub fn chain(self) -> ChainDef {
         let file = format!("kinematics-gen/configs/{}.toml", self.name());
         parse_config(self.toml(), Path::new(&file))
             .unwrap_or_else(|e| panic!("built-in preset is invalid: {e}"))

@@ -4,7 +4,7 @@
 use codegen::{Graph, SparsityPattern, Tape};
 use cuegen_runtime::{LegOutputs, Outputs};
 
-use crate::chain::Chain;
+use crate::chain::ChainDef;
 use crate::error::Error;
 use crate::generate::{functions, leg_functions, N_OUTPUTS};
 use crate::variant::Variant;
@@ -22,7 +22,7 @@ use crate::variant::Variant;
 /// ```
 #[derive(Clone, Debug)]
 pub struct TapeChain {
-    chain: Chain,
+    chain: ChainDef,
     variant: Variant,
     outputs: Tape,
     y_jac: Tape,
@@ -44,7 +44,7 @@ struct LegTapes {
 
 impl TapeChain {
     /// Derives `chain` in `variant` and compiles it.
-    pub fn new(chain: &Chain, variant: Variant) -> Result<Self, Error> {
+    pub fn new(chain: &ChainDef, variant: Variant) -> Result<Self, Error> {
         let g = Graph::new();
         let f = functions(&g, chain, variant);
         let n = chain.dofs().len();
@@ -75,7 +75,7 @@ impl TapeChain {
     }
 
     /// The chain.
-    pub fn chain(&self) -> &Chain {
+    pub fn chain(&self) -> &ChainDef {
         &self.chain
     }
 

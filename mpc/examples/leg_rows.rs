@@ -10,8 +10,8 @@
 //!
 //! `cargo run --release -p cuegen-mpc --example leg_rows`
 
-use kinematics_gen::{HexapodLimits, Preset, Variant};
-use mpc::{integrate, Chain, LegOutputs, Limits, Mpc, Outputs, RuntimeChain, Settings, State};
+use kinematics_gen::{HexapodLimits, Preset, RuntimeChain, Variant};
+use mpc::{integrate, Chain, LegOutputs, Limits, Mpc, Outputs, Settings, State};
 use studies::{simulate, Scenario};
 
 /// A chain without its legs: the MPC neither plans nor checks them.

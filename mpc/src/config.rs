@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::ops::Range as Span;
 use std::path::Path;
 
-use kinematics_gen::ConfigError;
+use cuegen_runtime::ConfigError;
 use serde::Deserialize;
 use toml::Spanned;
 

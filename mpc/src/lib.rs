@@ -176,6 +176,9 @@ pub use pipelined::Pipelined;
 pub use plan::{Plan, Sample};
 pub use preview::{Preview, Previewed};
 pub use qp::QpFailure;
+/// `kinematics_gen::RuntimeChain`, under its old path until the custom-chain
+/// example's test follows the washout's move (issue #23).
+#[doc(hidden)]
 pub use runtime_chain::RuntimeChain;
 pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,

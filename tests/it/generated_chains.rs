@@ -298,11 +298,12 @@ fn patterns_are_consistent_csc() {
 
 /// Every module's `CHAIN` (and `MRP_CHAIN`), looked up by preset and
 /// variant, is a `cuegen_runtime::Chain` over the module's constants and
-/// functions, and the tape chain (`mpc::RuntimeChain`) of the same preset
+/// functions, and the tape chain (`kinematics_gen::RuntimeChain`) of the same preset
 /// gives the same names, limits, pattern and values through the trait.
 #[test]
 fn chain_impls_wrap_the_module_and_equal_the_tape() {
-    use mpc::{Chain, Limits, RuntimeChain};
+    use kinematics_gen::RuntimeChain;
+    use mpc::{Chain, Limits};
     for m in generated::all() {
         let chain = presets::chain(m.preset.name(), m.variant.name()).expect("a generated preset");
         let tape = RuntimeChain::new(&m.preset.chain(), m.variant).unwrap();

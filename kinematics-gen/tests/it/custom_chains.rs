@@ -11,7 +11,7 @@ use crate::reference;
 
 use std::path::Path;
 
-use kinematics_gen::{parse_config, Chain, TapeChain, Variant};
+use kinematics_gen::{parse_config, ChainDef, TapeChain, Variant};
 use nalgebra::Vector3;
 use reference::{
     assert_close, mrp, rigid_body, rot, rotation, Axis, ChainKind, Outputs, PointTrajectory, Rng,
@@ -21,13 +21,13 @@ use reference::{
 const EXACT: f64 = 1e-12;
 const STATES: u64 = 200;
 
-fn chain(toml: &str) -> Chain {
+fn chain(toml: &str) -> ChainDef {
     parse_config(toml, Path::new("custom.toml")).unwrap()
 }
 
 /// A random state within the chain's position, velocity and acceleration
 /// limits.
-fn state(chain: &Chain, rng: &mut Rng) -> [Vec<f64>; 3] {
+fn state(chain: &ChainDef, rng: &mut Rng) -> [Vec<f64>; 3] {
     let l = chain.dofs().iter().map(|d| d.limits);
     let within = |rng: &mut Rng, get: fn(&kinematics_gen::DofLimits) -> kinematics_gen::Range| {
         let (lo, hi): (Vec<f64>, Vec<f64>) = l.clone().map(|l| (get(&l).min, get(&l).max)).unzip();
@@ -175,7 +175,7 @@ name = "slide"
 axis = [0.0, 0.6, 0.8]
 "#;
 
-fn swing_chain() -> Chain {
+fn swing_chain() -> ChainDef {
     chain(&format!(
         "{SWING}{LIMITS}swing = {{ position = 60.0, velocity = 50.0, acceleration = 200.0 }}
 slide = {{ position = 0.5, velocity = 0.8, acceleration = 6.0 }}\n"

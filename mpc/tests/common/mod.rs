@@ -53,9 +53,9 @@ pub fn limits() -> Limits {
 /// The definition of the chain of [`Hexapod::crp`] (a hexapod stage with
 /// the test limits and [`CRP`]), for the washout, which reads the roles of
 /// its DoFs from the stages.
-pub fn definition() -> kinematics_gen::Chain {
+pub fn definition() -> kinematics_gen::ChainDef {
     let l = limits();
-    let mut b = kinematics_gen::Chain::builder("test-hexapod")
+    let mut b = kinematics_gen::ChainDef::builder("test-hexapod")
         .stage(kinematics_gen::Stage::Hexapod)
         .crp_offset(CRP)
         .gravity(G);

@@ -5,8 +5,8 @@
 //! (not the generated leg functions the MPC uses), and the plans rarely need
 //! the safety fallback; the same for random and extreme references.
 
-use kinematics_gen::{HexapodGeometry, HexapodLimits, Preset, Variant};
-use mpc::{integrate, Chain, Mpc, RuntimeChain, Settings, State};
+use kinematics_gen::{HexapodGeometry, HexapodLimits, Preset, RuntimeChain, Variant};
+use mpc::{integrate, Chain, Mpc, Settings, State};
 use proptest::prelude::*;
 use studies::{simulate, Scenario, Simulation};
 

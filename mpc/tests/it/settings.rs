@@ -197,7 +197,7 @@ fn mpc_set_up_errors() {
 #[test]
 fn washout_set_up_errors() {
     use kinematics_gen::{DofLimits, Stage};
-    let renamed = kinematics_gen::Chain::builder("renamed")
+    let renamed = kinematics_gen::ChainDef::builder("renamed")
         .stage_named(
             Stage::Hexapod,
             &["surge", "sway", "heave", "roll", "pitch", "yaw"],
@@ -206,7 +206,7 @@ fn washout_set_up_errors() {
         .build()
         .unwrap();
     assert!(Washout::new(&renamed, WashoutSettings::default()).is_ok());
-    let two = kinematics_gen::Chain::builder("two")
+    let two = kinematics_gen::ChainDef::builder("two")
         .stage(Stage::Hexapod)
         .stage_named(Stage::Hexapod, &["a", "b", "c", "d", "e", "f"])
         .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
