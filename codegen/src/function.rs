@@ -3,6 +3,7 @@
 
 use std::collections::{HashMap, HashSet};
 
+#[cfg(feature = "emit")]
 use proc_macro2::TokenStream;
 
 use crate::error::Error;
@@ -73,6 +74,7 @@ impl<'g> Function<'g> {
     }
 
     /// The doc comment, if set.
+    #[cfg(feature = "emit")]
     pub(crate) fn doc_text(&self) -> Option<&str> {
         self.doc.as_deref()
     }
@@ -93,13 +95,15 @@ impl<'g> Function<'g> {
         self.graph.cost(&roots)
     }
 
-    /// The Rust item (a `pub fn`) as tokens.
+    /// The Rust item (a `pub fn`) as tokens (feature `emit`).
+    #[cfg(feature = "emit")]
     pub fn to_tokens(&self) -> Result<TokenStream, Error> {
         Ok(crate::emit::function_tokens(self, &self.program()?))
     }
 
     /// The function as formatted Rust source (a file holding just this
-    /// function).
+    /// function; feature `emit`).
+    #[cfg(feature = "emit")]
     pub fn to_rust(&self) -> Result<String, Error> {
         crate::emit::format_file(self.to_tokens()?)
     }
@@ -169,16 +173,44 @@ impl<'g> Function<'g> {
     }
 
     /// Input names, for the emitter.
+    #[cfg(feature = "emit")]
     pub(crate) fn input_names(&self) -> impl Iterator<Item = &str> {
         self.inputs.iter().map(|(n, _)| n.as_str())
     }
 }
 
-/// Whether `s` is a plain (non-keyword) Rust identifier, exactly (the
-/// tokenizer would accept `" x"` or `"x // c"` as `x`).
+/// Whether `s` is a plain (non-keyword) Rust identifier or a raw one
+/// (`r#in`), exactly: what `syn::parse_str::<syn::Ident>(s)` accepts as all
+/// of `s` (the tokenizer would take `" x"` or `"x // c"` as `x`), written
+/// out so that tapes need no syn.
 fn is_identifier(s: &str) -> bool {
-    syn::parse_str::<syn::Ident>(s).is_ok_and(|id| id == s)
+    match s.strip_prefix("r#") {
+        // These cannot be raw identifiers.
+        Some(raw) => {
+            is_ident_chars(raw) && !matches!(raw, "_" | "super" | "self" | "Self" | "crate")
+        }
+        None => is_ident_chars(s) && !KEYWORDS.contains(&s),
+    }
 }
+
+/// A start character (`_` or XID_Start) followed by XID_Continue ones.
+fn is_ident_chars(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c == '_' || unicode_ident::is_xid_start(c))
+        && chars.all(unicode_ident::is_xid_continue)
+}
+
+/// The words syn refuses as identifiers (its `accept_as_ident`: the
+/// strict and reserved keywords of the Rust reference, and `_`).
+const KEYWORDS: &[&str] = &[
+    "_", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
+    "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "if", "impl",
+    "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
+    "return", "Self", "self", "static", "struct", "super", "trait", "true", "try", "type",
+    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+];
 
 /// An identifier without its raw prefix `r#`.
 pub(crate) fn unraw(name: &str) -> &str {

@@ -6,9 +6,13 @@
 //!   Jacobians ([`SparsityPattern`]), accumulated forward or in reverse,
 //!   whichever is cheaper ([`JacobianMode`]).
 //! - [`Function`]: named array inputs and outputs, emitted as an
-//!   allocation-free Rust `fn` ([`Function::to_rust`]) or compiled to a
-//!   [`Tape`] for evaluation at run time; both run the same instruction list
-//!   and give bit-identical results.
+//!   allocation-free Rust `fn` (`Function::to_rust`, feature `emit`) or
+//!   compiled to a [`Tape`] for evaluation at run time; both run the same
+//!   instruction list and give bit-identical results.
+//!
+//! Feature `emit` (off by default) adds the Rust emission and with it syn,
+//! quote, proc-macro2 and prettyplease: what build scripts and the CLI's
+//! `generate` need, not a program that only evaluates tapes.
 //!
 //! # Example
 //! ```
@@ -25,6 +29,7 @@
 
 mod diff;
 mod display;
+#[cfg(feature = "emit")]
 mod emit;
 mod error;
 mod eval;
@@ -35,6 +40,7 @@ mod schedule;
 mod simplify;
 mod tape;
 
+#[cfg(feature = "emit")]
 pub use emit::{f64_tokens, format_file};
 pub use error::{Error, LengthMismatch};
 pub use function::Function;

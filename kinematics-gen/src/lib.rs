@@ -8,7 +8,7 @@
 //!
 //! [`derive`] produces, symbolically, the MRP pose, body rates `ω`, `ω̇` and
 //! the specific force at the MRP and the CRP in a [`Variant`]; the
-//! [`Builder`] writes them as allocation-free Rust with analytic sparse
+//! `Builder` (feature `emit`, as `generate_source`) writes them as allocation-free Rust with analytic sparse
 //! Jacobians from a build script, each module with a `pub static CHAIN`
 //! that implements `cuegen_runtime::Chain` (the trait the MPC takes), and
 //! [`TapeChain`] evaluates the same functions at run time ([`RuntimeChain`]:
@@ -19,11 +19,14 @@
 //! `f = R_IBᵀ (p̈ + [0, 0, g])`.
 #![warn(missing_docs)]
 
+#[cfg(feature = "emit")]
 mod builder;
 mod chain;
 mod config;
 mod derive;
 mod error;
+mod functions;
+#[cfg(feature = "emit")]
 mod generate;
 mod legs;
 mod preset;
@@ -32,12 +35,14 @@ mod stage;
 mod tape_chain;
 mod variant;
 
+#[cfg(feature = "emit")]
 pub use builder::{compile_presets, Builder};
 pub use chain::{ChainBuilder, ChainDef, Dof, DofLimits, Range, MAX_PITCH};
 pub use config::{load_config, parse_config};
 pub use cuegen_runtime::{HexapodLimits, LegOutputs, Outputs};
 pub use derive::{derive, derive_legs, Kinematics, LegKinematics, Symbols, Vec3};
 pub use error::{ChainError, ConfigError, Error};
+#[cfg(feature = "emit")]
 pub use generate::generate_source;
 pub use legs::{DofReach, HexapodGeometry, LegBound, LegStop, Reach};
 pub use preset::{Preset, UnknownPreset};

@@ -6,7 +6,7 @@ use cuegen_runtime::{LegOutputs, Outputs};
 
 use crate::chain::ChainDef;
 use crate::error::Error;
-use crate::generate::{functions, leg_functions, N_OUTPUTS};
+use crate::functions::{functions, leg_functions, N_OUTPUTS};
 use crate::variant::Variant;
 
 /// A chain compiled to tapes: the same functions as the generated code,

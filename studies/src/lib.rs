@@ -46,6 +46,7 @@ mod simulate;
 mod smoothness;
 mod stats;
 mod tally;
+#[cfg(feature = "tune")]
 mod tuning;
 mod vehicle;
 mod windows;
@@ -67,6 +68,7 @@ pub use simulate::{simulate, simulate_with, Record, Recorder, Simulation};
 pub use smoothness::Smoothness;
 pub use stats::percentile;
 pub use tally::Tally;
+#[cfg(feature = "tune")]
 pub use tuning::{tracking_cost, tune_washout, Tuning, TuningSettings, TuningSettingsBuilder};
 pub use vehicle::{Pose, Trajectory};
 pub use windows::{ReferenceWindows, Repeated};
