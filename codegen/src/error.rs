@@ -59,7 +59,7 @@ pub enum Error {
         var: String,
     },
     /// Emitted tokens that do not parse as Rust (a bug in the emitter or in
-    /// tokens handed to [`crate::format_file`]).
+    /// tokens handed to `format_file`; feature `emit`).
     #[error("generated code does not parse: {0}")]
     Syntax(String),
 }

@@ -216,3 +216,63 @@ const KEYWORDS: &[&str] = &[
 pub(crate) fn unraw(name: &str) -> &str {
     name.strip_prefix("r#").unwrap_or(name)
 }
+
+#[cfg(all(test, feature = "emit"))]
+mod tests {
+    use super::is_identifier;
+
+    /// The hand-written check accepts exactly what syn's `Ident` parser
+    /// accepts as the whole string (keywords, raw identifiers, Unicode,
+    /// whitespace and comments around a name).
+    #[test]
+    fn identifiers_as_syn_parses_them() {
+        let names = [
+            "x",
+            "_x",
+            "__",
+            "x1",
+            "q_dot",
+            "ψ",
+            "φ_d",
+            "é",
+            "Self",
+            "self",
+            "_",
+            "fn",
+            "in",
+            "r#in",
+            "r#fn",
+            "r#x",
+            "r#_",
+            "r#crate",
+            "r#self",
+            "r#Self",
+            "r#super",
+            "r#",
+            "1f",
+            "a-b",
+            " y",
+            "y ",
+            "y // note",
+            "/* c */y",
+            "",
+            "true",
+            "union",
+            "gen",
+            "dyn",
+            "async",
+            "try",
+            "r#try",
+            "x.y",
+            "r#r#x",
+            "b",
+            "br",
+            "r",
+            "c",
+        ];
+        for name in names {
+            let syn = syn::parse_str::<syn::Ident>(name).is_ok_and(|id| id == name);
+            assert_eq!(is_identifier(name), syn, "{name:?}");
+        }
+    }
+}

@@ -15,7 +15,8 @@
 //!   content above 3 Hz and jerk, false rotation, deadline misses, step
 //!   times), [`Perceived`] (the cues as the vestibular models perceive
 //!   them, against the perception thresholds), [`percentile`].
-//! - Tuning the washout baseline as a study would ([`tune_washout`]).
+//! - Tuning the washout baseline as a study would (`tune_washout`, feature
+//!   `tune`: argmin).
 //!
 //! # Example
 //!
