@@ -11,7 +11,8 @@ use toml::Spanned;
 
 use crate::error::Error;
 use crate::grid::Blocking;
-use crate::settings::{CueObjective, SettingsBuilder, Solver, UnknownWeight, Weight};
+use crate::settings::{CueObjective, SettingsBuilder, Solver};
+use crate::weight_name::{UnknownWeight, Weight};
 use strum::VariantNames;
 
 #[derive(Deserialize)]

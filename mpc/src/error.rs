@@ -121,7 +121,7 @@ pub enum Error {
     #[error("weight `{weight}` takes {expected} value(s), got {got}")]
     WeightValues {
         /// The weight.
-        weight: crate::settings::Weight,
+        weight: crate::weight_name::Weight,
         /// Values it takes (3 per body axis, or 1).
         expected: usize,
         /// Values given.

@@ -160,6 +160,8 @@ mod timing;
 mod vestibular;
 mod washout;
 mod washout_legs;
+mod weight_name;
+mod weights;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
 pub use check::check_positive;
@@ -180,9 +182,7 @@ pub use qp::QpFailure;
 /// example's test follows the washout's move (issue #23).
 #[doc(hidden)]
 pub use runtime_chain::RuntimeChain;
-pub use settings::{
-    CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
-};
+pub use settings::{CueObjective, Mode, Settings, SettingsBuilder, Solver};
 pub use state::{State, MAX_DOF};
 pub use timing::{
     check_dt, realtime_deadline, samples_per_tick, step_deadline, DT_RANGE,
@@ -190,3 +190,5 @@ pub use timing::{
 };
 pub use vestibular::{Canal, Otolith, Vestibular};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
+pub use weight_name::{UnknownWeight, Weight};
+pub use weights::Weights;

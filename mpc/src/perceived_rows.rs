@@ -26,8 +26,8 @@
 
 use crate::grid::TimeGrid;
 use crate::perception::Perception;
-use crate::settings::Weights;
 use crate::vestibular::{input_offset, Discrete};
+use crate::weights::Weights;
 use qp::Triplets;
 
 /// Channels: the three otoliths, then the three canals.
