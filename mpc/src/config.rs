@@ -212,7 +212,7 @@ impl SettingsBuilder {
             spans.take("solver", Some(solver));
             b = b.solver(parsed);
         }
-        match b.clone().build() {
+        match b.check() {
             Ok(_) => Ok(b),
             Err(e) => {
                 let field = match &e {

@@ -399,7 +399,16 @@ impl SettingsBuilder {
 
     /// Validates and returns the settings.
     pub fn build(self) -> Result<Settings, Error> {
+        let blocks = self.check()?;
         let mut s = self.inner;
+        s.blocks = blocks;
+        Ok(s)
+    }
+
+    /// What [`SettingsBuilder::build`] checks, without building: the error
+    /// it would give, else the QP intervals' lengths.
+    pub(crate) fn check(&self) -> Result<Vec<usize>, Error> {
+        let s = &self.inner;
         if !(1..=1000).contains(&s.horizon) {
             return Err(Error::InvalidSetting {
                 field: "horizon",
@@ -408,7 +417,7 @@ impl SettingsBuilder {
             });
         }
         crate::timing::check_dt(s.dt)?;
-        s.blocks = s.blocking.blocks(s.horizon)?;
+        let blocks = s.blocking.blocks(s.horizon)?;
         s.weights.validate()?;
         if let Some(limit) = s.false_rotation_limit {
             non_negative("false_rotation_limit", limit)?;
@@ -438,7 +447,7 @@ impl SettingsBuilder {
         }
         check_objective(s.mode, s.objective)?;
         check_deadline(s.deadline)?;
-        Ok(s)
+        Ok(blocks)
     }
 }
 
