@@ -5,13 +5,14 @@ use std::collections::BTreeMap;
 use std::ops::Range as Span;
 use std::path::Path;
 
-use kinematics_gen::ConfigError;
+use cuegen_runtime::ConfigError;
 use serde::Deserialize;
 use toml::Spanned;
 
 use crate::error::Error;
 use crate::grid::Blocking;
-use crate::settings::{CueObjective, SettingsBuilder, Solver, UnknownWeight, Weight};
+use crate::settings::{CueObjective, SettingsBuilder, Solver};
+use crate::weight_name::{UnknownWeight, Weight};
 use strum::VariantNames;
 
 #[derive(Deserialize)]
@@ -211,7 +212,7 @@ impl SettingsBuilder {
             spans.take("solver", Some(solver));
             b = b.solver(parsed);
         }
-        match b.clone().build() {
+        match b.check() {
             Ok(_) => Ok(b),
             Err(e) => {
                 let field = match &e {

@@ -15,7 +15,8 @@
 //!   content above 3 Hz and jerk, false rotation, deadline misses, step
 //!   times), [`Perceived`] (the cues as the vestibular models perceive
 //!   them, against the perception thresholds), [`percentile`].
-//! - Tuning the washout baseline as a study would ([`tune_washout`]).
+//! - Tuning the washout baseline as a study would (`tune_washout`, feature
+//!   `tune`: argmin).
 //!
 //! # Example
 //!
@@ -46,6 +47,7 @@ mod simulate;
 mod smoothness;
 mod stats;
 mod tally;
+#[cfg(feature = "tune")]
 mod tuning;
 mod vehicle;
 mod windows;
@@ -67,6 +69,7 @@ pub use simulate::{simulate, simulate_with, Record, Recorder, Simulation};
 pub use smoothness::Smoothness;
 pub use stats::percentile;
 pub use tally::Tally;
+#[cfg(feature = "tune")]
 pub use tuning::{tracking_cost, tune_washout, Tuning, TuningSettings, TuningSettingsBuilder};
 pub use vehicle::{Pose, Trajectory};
 pub use windows::{ReferenceWindows, Repeated};
