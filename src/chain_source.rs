@@ -6,8 +6,9 @@
 use std::path::{Path, PathBuf};
 
 use kinematics_gen::{Chain as ChainDef, Preset, Variant};
-use mpc::{Chain, Legs, Limits, Outputs, RuntimeChain, SettingsBuilder, WashoutSettingsBuilder};
+use mpc::{Chain, Legs, Limits, Outputs, RuntimeChain, SettingsBuilder};
 use studies::Scenario;
+use washout::WashoutSettingsBuilder;
 
 use crate::error::Error;
 

@@ -6,7 +6,8 @@ use std::time::Duration;
 use strum::{Display, EnumString, IntoStaticStr, VariantArray, VariantNames};
 
 use kinematics_gen::Variant;
-use mpc::{Command, Mode, MotionCueing, Mpc, Pipelined, Settings, State, StepTimes, Washout};
+use mpc::{Command, Mode, MotionCueing, Mpc, Pipelined, Settings, State, StepTimes};
+use washout::Washout;
 
 use crate::chain_source::{LoadedChain, ResolvedChain};
 use crate::error::Error;

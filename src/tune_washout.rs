@@ -4,8 +4,8 @@
 //! per-scenario oracle tuning).
 
 use kinematics_gen::Variant;
-use mpc::WashoutSettingsBuilder;
 use studies::{Reference, Tuning, TuningSettings};
+use washout::WashoutSettingsBuilder;
 
 use crate::chain_source::ResolvedChain;
 use crate::cue::ReferenceSource;

@@ -48,9 +48,9 @@
 //!
 //! An `[mpc]` table holds the cueing controller's settings for this
 //! simulator and a `[washout]` table the parameters of the classical
-//! washout baseline; the chain ignores both and `cuegen-mpc` reads them
-//! (`mpc::SettingsBuilder::from_config`,
-//! `mpc::WashoutSettingsBuilder::from_config`), locating their errors with
+//! washout baseline; the chain ignores both, and `cuegen-mpc` and
+//! `cuegen-washout` read them (`mpc::SettingsBuilder::from_config`,
+//! `washout::WashoutSettingsBuilder::from_config`), locating their errors with
 //! [`ConfigError::at`] and [`ConfigError::from_toml`].
 
 use std::collections::BTreeMap;
@@ -76,7 +76,7 @@ struct RawConfig {
     stages: Spanned<Vec<Spanned<RawStage>>>,
     limits: Spanned<BTreeMap<String, Spanned<RawLimits>>>,
     /// Parameters of the classical washout filter: accepted here (as a
-    /// table), read and checked by the `mpc` crate (`WashoutSettings`).
+    /// table), read and checked by the `cuegen-washout` crate (`WashoutSettings`).
     #[serde(rename = "washout")]
     _washout: Option<toml::Table>,
     /// The controller's table: not the chain's, read by `cuegen-mpc`.

@@ -7,8 +7,9 @@
 mod common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod};
-use mpc::{Blocking, MotionCueing, Mpc, Settings, State, Washout, WashoutSettings};
+use mpc::{Blocking, MotionCueing, Mpc, Settings, State};
 use studies::{simulate, Metrics};
+use washout::{Washout, WashoutSettings};
 
 fn run(cueing: &mut dyn MotionCueing, dt: f64, f: &dyn Fn(f64) -> [f64; 6]) -> Metrics {
     let refs = reference((20.0 / dt).round() as usize, dt, f);

@@ -18,7 +18,13 @@ pub struct Command {
 }
 
 impl Command {
-    pub(crate) fn new(qdd: &[f64], status: Status, qp_solves: u32, solver_iterations: u32) -> Self {
+    /// The command `qdd` (one per DoF, at most [`MAX_DOF`]) with `status`,
+    /// after `qp_solves` QPs and `solver_iterations` iterations (0 for a
+    /// controller without a solver). A [`crate::MotionCueing`]
+    /// implementation builds its commands with it and keeps the type's
+    /// promise: within the limits, inside the safe set
+    /// ([`crate::Envelope`]).
+    pub fn new(qdd: &[f64], status: Status, qp_solves: u32, solver_iterations: u32) -> Self {
         let mut c = Command {
             qdd: [0.0; MAX_DOF],
             dof: qdd.len(),
@@ -34,7 +40,7 @@ impl Command {
     /// (park, the washout): zero accelerations of `expected` DoF, a
     /// [`FallbackReason::StateDimension`] fallback with
     /// [`FallbackAction::Zero`].
-    pub(crate) fn wrong_dof(expected: usize, got: usize) -> Self {
+    pub fn wrong_dof(expected: usize, got: usize) -> Self {
         let status = Status::Fallback {
             reason: FallbackReason::StateDimension { expected, got },
             action: FallbackAction::Zero,

@@ -3,8 +3,8 @@
 //!
 //! [`Mpc`] plans the accelerations of every DoF of a [`Chain`] so that the
 //! specific force and body rates at the driver's head (the CRP) follow a
-//! reference, within the workspace limits; [`Washout`] is the classical
-//! baseline. Both implement [`MotionCueing`]: one step takes the state and
+//! reference, within the workspace limits; the classical washout baseline
+//! (`cuegen-washout`) is a peer implementation. Both implement [`MotionCueing`]: one step takes the state and
 //! the window of reference rows ahead and gives a [`Command`] with its
 //! [`Status`]. [`Pipelined`] runs the MPC a tick ahead in a worker thread,
 //! [`Previewed`] predicts the reference ahead of the present, [`Park`]
@@ -158,8 +158,6 @@ mod state;
 mod terminal;
 mod timing;
 mod vestibular;
-mod washout;
-mod washout_legs;
 
 pub use chain::{Chain, HexapodLimits, LegLimits, LegOutputs, Legs, Limits};
 pub use check::check_positive;
@@ -177,6 +175,7 @@ pub use plan::{Plan, Sample};
 pub use preview::{Preview, Previewed};
 pub use qp::QpFailure;
 pub use runtime_chain::RuntimeChain;
+pub use safety::{Envelope, QpBounds};
 pub use settings::{
     CueObjective, Mode, Settings, SettingsBuilder, Solver, UnknownWeight, Weight, Weights,
 };
@@ -186,4 +185,3 @@ pub use timing::{
     REALTIME_DEADLINE_FRACTION,
 };
 pub use vestibular::{Canal, Otolith, Vestibular};
-pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};

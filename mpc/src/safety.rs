@@ -36,7 +36,7 @@ pub(crate) const QP_MARGIN: f64 = 1e-5;
 
 /// Per-DoF bounds of the QP (already shrunk by the margins).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct QpBounds {
+pub struct QpBounds {
     /// Position bounds at the samples.
     pub q: (f64, f64),
     /// Velocity bounds.
@@ -49,9 +49,12 @@ pub(crate) struct QpBounds {
     pub brake_down: f64,
 }
 
-/// Limits, step and the derived safe set of every DoF.
+/// Limits, step and the derived safe set of every DoF: the exact safety
+/// check ([`Envelope::is_safe`]) and the braking command
+/// ([`Envelope::brake`]) of the MPC, which other [`crate::MotionCueing`]
+/// implementations (the washout) apply too.
 #[derive(Clone, Debug)]
-pub(crate) struct Envelope {
+pub struct Envelope {
     dof: usize,
     dt: f64,
     q_min: [f64; MAX_DOF],

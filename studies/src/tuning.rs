@@ -70,7 +70,8 @@ use kinematics_gen::{Chain as ChainDef, Stage};
 
 use crate::integrator;
 use crate::simulate::{simulate, Simulation};
-use mpc::{Chain, Error, Settings, State, Washout, WashoutSettings, WashoutSettingsBuilder};
+use mpc::{Chain, Error, Settings, State};
+use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
 
 /// Weight of a constraint excess in the penalised objective (an excess of
 /// 0.1 % of a range costs more than the objective of any run here).
@@ -656,7 +657,7 @@ impl CostFunction for Problem<'_> {
 /// # Example
 /// ```
 /// use kinematics_gen::{Preset, Variant};
-/// use mpc::WashoutSettings;
+/// use washout::WashoutSettings;
 /// use studies::{tune_washout, Scenario, TuningSettings};
 /// let def = Preset::Hexapod.chain();
 /// let plant = presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");

@@ -29,9 +29,9 @@ pub fn washout(
         include_str!("../rail-hexapod.toml"),
         std::path::Path::new("rail-hexapod.toml"),
     )?;
-    let settings = mpc::WashoutSettings::default();
+    let settings = washout::WashoutSettings::default();
     let reference = scenario.reference(settings.dt())?;
-    let mut controller = mpc::Washout::new(&definition, settings)?;
+    let mut controller = washout::Washout::new(&definition, settings)?;
     let initial = mpc::State::neutral(rail_hexapod::exact::DOF)?;
     Ok(studies::simulate(chain, &mut controller, reference.samples(), &initial).metrics())
 }

@@ -193,20 +193,6 @@ impl Chain for Hexapod {
     }
 }
 
-/// The global washout tuning a preset's config ships, at step `dt`.
-pub fn global_washout(preset: Preset, dt: f64) -> mpc::WashoutSettings {
-    let file = format!("{}.toml", preset.name());
-    assert!(
-        preset.toml().contains("\n[washout]\n"),
-        "{preset}: every preset config carries a [washout] table"
-    );
-    mpc::WashoutSettingsBuilder::from_config(preset.toml(), std::path::Path::new(&file))
-        .unwrap()
-        .dt(dt)
-        .build()
-        .unwrap()
-}
-
 /// `rows` samples of the reference `f(t)` at step `dt`.
 pub fn reference(rows: usize, dt: f64, f: impl Fn(f64) -> [f64; 6]) -> Vec<[f64; 6]> {
     (0..rows).map(|k| f(k as f64 * dt)).collect()

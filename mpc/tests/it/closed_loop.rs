@@ -10,8 +10,9 @@
 use crate::common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod, G};
-use mpc::{Mode, Mpc, Settings, State, Washout, WashoutSettings};
+use mpc::{Mode, Mpc, Settings, State};
 use studies::{simulate, Simulation};
+use washout::{Washout, WashoutSettings};
 
 const DT: f64 = 0.05;
 const STEPS: usize = 240;

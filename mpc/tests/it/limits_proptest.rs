@@ -6,9 +6,10 @@
 use crate::common;
 
 use common::{Hexapod, REST};
-use mpc::{FallbackReason, Mode, Mpc, Settings, State, Status, Washout, WashoutSettings};
+use mpc::{FallbackReason, Mode, Mpc, Settings, State, Status};
 use proptest::prelude::*;
 use studies::{simulate, Simulation};
+use washout::{Washout, WashoutSettings};
 
 const DT: f64 = 0.05;
 const HORIZON: usize = 20;

@@ -1,8 +1,6 @@
 //! cuegen-mpc's integration tests: one module per capability, all in one
 //! test binary, so that the dependency tree is linked once rather than
-//! once per file.
-//! The washout's tests (`tests/washout*.rs`) are binaries of their own
-//! for now.
+//! once per file. The washout's tests are cuegen-washout's.
 
 #[path = "../common/mod.rs"]
 mod common;

@@ -15,10 +15,8 @@ use crate::common;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};
-use common::{advance, Hexapod, G, REST};
-use mpc::{
-    CueObjective, Mode, MotionCueing, Mpc, Settings, State, Status, Washout, WashoutSettings,
-};
+use common::{advance, Hexapod, G};
+use mpc::{CueObjective, Mode, Mpc, Settings, State, Status};
 use testkit::allocations;
 
 /// Counts the allocations of this test binary's threads (the shared
@@ -56,8 +54,8 @@ fn clarabel_allocations_per_solve() -> (usize, usize) {
 
 /// In every mode, and with the perceived objective (its vestibular states
 /// carried and written in place), each step allocates exactly Clarabel's
-/// per-solve count times its QP solves; fallback steps without a solve and
-/// the washout filter allocate nothing.
+/// per-solve count times its QP solves; fallback steps without a solve
+/// allocate nothing.
 #[test]
 fn step_allocates_only_inside_the_solver() {
     let (first, per_solve) = clarabel_allocations_per_solve();
@@ -104,10 +102,6 @@ fn step_allocates_only_inside_the_solver() {
         assert!(matches!(cmd.status(), Status::Fallback { .. }));
         assert_eq!(count, 0, "{mode:?} fallback");
     }
-    let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
-    let state = State::neutral(6).unwrap();
-    washout.step(&state, &[REST]);
-    assert_eq!(allocations(|| washout.step(&state, &window)).0, 0);
 }
 
 /// With a hexapod geometry (moog-class, leg rows in the QP: their values

@@ -61,7 +61,8 @@ fn rejects_bad_fraction() {
 /// `StateDimension` fallback with the `Zero` action.
 #[test]
 fn wrong_sized_state_gets_the_same_answer_from_park_and_washout() {
-    use mpc::{FallbackAction, FallbackReason, Status, Washout, WashoutSettings};
+    use mpc::{FallbackAction, FallbackReason, Status};
+    use washout::{Washout, WashoutSettings};
     let chain = Hexapod::at(CRP);
     let mut park = Park::new(&chain, 0.05, 0.25).unwrap();
     let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();

@@ -2,8 +2,9 @@
 //! step `dt` (the MPC's settings, the washout's, parking, a reference's
 //! samples) accepts the same range, [`mpc::DT_RANGE`].
 
-use mpc::{Park, Settings, WashoutSettings};
+use mpc::{Park, Settings};
 use studies::Reference;
+use washout::WashoutSettings;
 
 /// The four parts agree on every step, inside, at and outside the
 /// range's ends.

@@ -92,13 +92,13 @@
 //!    clamp; a DoF without a role is held at neutral. The command is
 //!    clamped to the acceleration limits and must pass the MPC's exact
 //!    safety check (boxes and, with a hexapod geometry, the legs along the
-//!    whole braking path; [`crate::Mpc`]'s rule, with the leg lengths,
+//!    whole braking path; [`mpc::Mpc`]'s rule, with the leg lengths,
 //!    rates and accelerations in closed form, equal to the chain's to
 //!    round-off), else the braking command
 //!    is applied instead, reported as a fallback and counted
 //!    ([`Washout::fallbacks`]). So no command of any tuning leaves the
 //!    workspace; a tuned parameter set stays inside it by its filtering
-//!    alone ([`crate::tune_washout`]: no fallback).
+//!    alone (`studies::tune_washout`: no fallback).
 //!
 //! Filters are discretised with the bilinear transform; the step allocates
 //! nothing.
@@ -110,16 +110,12 @@ use kinematics_gen::{Chain as ChainDef, ConfigError, Stage, Variant};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::chain::Chain;
-use crate::command::{Command, FallbackAction, FallbackReason, Status};
-use crate::cueing::MotionCueing;
-use crate::error::Error;
-use crate::integrator;
-use crate::runtime_chain::RuntimeChain;
-use crate::safety::Envelope;
-use crate::settings::positive;
-use crate::state::{State, MAX_DOF};
-use crate::washout_legs::HexapodLegs;
+use mpc::{
+    check_positive, integrate, Chain, Command, Envelope, Error, FallbackAction, FallbackReason,
+    MotionCueing, RuntimeChain, State, Status, MAX_DOF,
+};
+
+use crate::legs::HexapodLegs;
 
 /// Fraction of a tilt DoF's range that tilt coordination may use.
 const TILT_RANGE: f64 = 0.9;
@@ -130,7 +126,7 @@ const TILT_RANGE: f64 = 0.9;
 /// # Example
 ///
 /// ```
-/// use mpc::WashoutSettings;
+/// use washout::WashoutSettings;
 /// let s = WashoutSettings::builder().dt(0.01).tilt_gain(0.8).build().unwrap();
 /// assert_eq!(s.dt(), 0.01);
 /// assert!(WashoutSettings::builder().hp_break(-1.0).build().is_err());
@@ -261,7 +257,7 @@ impl WashoutSettings {
     /// # Example
     /// ```
     /// use std::path::Path;
-    /// use mpc::{WashoutSettings, WashoutSettingsBuilder};
+    /// use washout::{WashoutSettings, WashoutSettingsBuilder};
     /// let s = WashoutSettings::builder().hp_break(0.3).build().unwrap();
     /// let text = s.to_toml();
     /// assert!(text.starts_with("[washout]\n"));
@@ -336,7 +332,7 @@ impl Default for WashoutSettingsBuilder {
                 rail_crossover: 1.0,
                 tilt_gain: 0.6,
                 tilt_frequency: 2.0,
-                tilt_rate_limit: crate::perception::ROTATION_RATE,
+                tilt_rate_limit: mpc::perception::ROTATION_RATE,
                 tilt_acceleration_limit: 10f64.to_radians(),
                 rotation_gain: 1.0,
                 rate_frequency: 1.0,
@@ -379,7 +375,7 @@ struct RawWashout {
 }
 
 impl WashoutSettingsBuilder {
-    /// Step in s, in [`crate::DT_RANGE`]. Default `0.05`.
+    /// Step in s, in [`mpc::DT_RANGE`]. Default `0.05`.
     pub fn dt(mut self, dt: f64) -> Self {
         self.inner.dt = dt;
         self
@@ -480,9 +476,9 @@ impl WashoutSettingsBuilder {
     /// Validates and returns the settings.
     pub fn build(self) -> Result<WashoutSettings, Error> {
         let s = self.inner;
-        crate::timing::check_dt(s.dt)?;
+        mpc::check_dt(s.dt)?;
         for (field, value) in s.named() {
-            positive(field, value)?;
+            check_positive(field, value)?;
         }
         Ok(s)
     }
@@ -497,7 +493,7 @@ impl WashoutSettingsBuilder {
     /// # Example
     /// ```
     /// use std::path::Path;
-    /// use mpc::WashoutSettingsBuilder;
+    /// use washout::WashoutSettingsBuilder;
     /// let text = "name = \"x\"\n[washout]\nhp_break = 0.3\ntilt_rate_limit = 2.0\n";
     /// let s = WashoutSettingsBuilder::from_config(text, Path::new("x.toml")).unwrap();
     /// assert!((s.build().unwrap().tilt_rate_limit() - 2f64.to_radians()).abs() < 1e-15);
@@ -840,7 +836,8 @@ impl Filters {
 ///
 /// ```
 /// use kinematics_gen::{Preset, Variant};
-/// use mpc::{MotionCueing, State, Washout, WashoutSettings};
+/// use mpc::{MotionCueing, State};
+/// use washout::{Washout, WashoutSettings};
 /// use studies::simulate;
 /// let def = Preset::SapphireSpace.chain();
 /// let mut w = Washout::new(&def, WashoutSettings::default()).unwrap();
@@ -1183,7 +1180,7 @@ impl MotionCueing for Washout {
             *desired = if self.roles[i] == Role::Neutral {
                 (0.0, 0.0)
             } else {
-                integrator::step(q_des, v_des, a[i], dt)
+                integrate(q_des, v_des, a[i], dt)
             };
         }
         self.envelope.clamp(&mut u[..n]);
@@ -1309,7 +1306,7 @@ mod tests {
         for k in 0..600 {
             w.desired_accelerations(&s9, &step(k), &mut a9);
             for i in 0..9 {
-                (p[i], v[i]) = integrator::step(p[i], v[i], a9[i], dt);
+                (p[i], v[i]) = integrate(p[i], v[i], a9[i], dt);
                 peak[i] = peak[i].max(p[i].abs());
                 if k >= 10 + 60 {
                     // 3 s after the step.

@@ -8,13 +8,13 @@
 //! head's `f_x` becomes the tilted share of gravity; in a steady corner
 //! the roll and `f_y` likewise.
 
-mod common;
-
 use kinematics_gen::{Chain as ChainDef, Preset, Stage, Variant};
-use mpc::{State, Washout, WashoutSettings};
+use mpc::State;
 use studies::{simulate, Scenario};
+use washout::{Washout, WashoutSettings};
 
-use common::global_washout;
+use crate::common;
+use crate::global_washout;
 
 /// Tolerance of the comparison, on angles (rad) and translations (m).
 const TOLERANCE: f64 = 1e-6;

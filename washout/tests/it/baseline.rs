@@ -3,15 +3,15 @@
 //! violation, inside 95 % of every range on every preset and built-in
 //! scenario), the `[washout]` table and the tuning itself.
 
-mod common;
-
 use std::path::Path;
 
-use common::{global_washout, REST};
+use crate::common::REST;
+use crate::global_washout;
 use kinematics_gen::{parse_config, Preset, Stage, Variant};
 use mpc::perception::SPECIFIC_FORCE;
-use mpc::{MotionCueing, State, Washout, WashoutSettings, WashoutSettingsBuilder};
+use mpc::{MotionCueing, State};
 use studies::{simulate, tune_washout, Scenario, TuningSettings};
+use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
 
 /// With the committed global tuning, the washout never falls back and
 /// never leaves a limit on any preset and built-in scenario, and its peak

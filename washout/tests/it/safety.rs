@@ -5,14 +5,14 @@
 //! drawn over the whole search range of `tune_washout`. Every refused
 //! command is a counted fallback.
 
-mod common;
-
 use kinematics_gen::{Preset, Variant};
-use mpc::{State, Washout, WashoutSettings};
+use mpc::State;
 use proptest::prelude::*;
 use studies::simulate;
+use washout::{Washout, WashoutSettings};
 
-use common::{global_washout, REST};
+use crate::common::REST;
+use crate::global_washout;
 
 const DT: f64 = 0.05;
 const STEPS: usize = 200;

@@ -174,9 +174,8 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::runtime_chain::RuntimeChain;
-    use crate::Chain;
     use kinematics_gen::{Preset, Stage, Variant};
+    use mpc::{Chain, RuntimeChain};
 
     /// On every preset with a geometry, at random poses, rates and
     /// accelerations of every DoF (the yaw-drive and rails included, which
