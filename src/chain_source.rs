@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use kinematics_gen::{Chain as ChainDef, Preset, Variant};
 use mpc::{Chain, Legs, Limits, Outputs, RuntimeChain, SettingsBuilder};
 use studies::Scenario;
-use washout::WashoutSettingsBuilder;
+use washout::{Layout, WashoutSettingsBuilder};
 
 use crate::error::Error;
 
@@ -112,6 +112,15 @@ impl ResolvedChain {
     /// The preset, if the chain is one.
     pub fn as_preset(&self) -> Option<Preset> {
         self.preset
+    }
+
+    /// The washout's DoF roles, CRP offset and gravity, from the
+    /// definition's stages ([`ChainDef::layout`]); a chain whose stages
+    /// the washout cannot drive is an [`mpc::Error::UnsupportedChain`].
+    pub fn layout(&self) -> Result<Layout, Error> {
+        self.definition
+            .layout()
+            .map_err(|e| Error::Controller(mpc::Error::UnsupportedChain { reason: e.reason }))
     }
 
     /// The washout parameters of the configuration (the defaults where it

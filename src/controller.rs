@@ -142,7 +142,9 @@ impl Controller {
                     _ => chain.washout(),
                 };
                 let w = tuning.clone().dt(dt).build()?;
-                Controller::Washout(Box::new(Washout::new(chain.definition(), w)?))
+                let layout = chain.layout()?;
+                let plant = chain.chain(Variant::Exact)?;
+                Controller::Washout(Box::new(Washout::new(&plant, &layout, w)?))
             }
         })
     }

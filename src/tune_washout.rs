@@ -36,8 +36,8 @@ pub fn tune(
     let samples: Vec<&[[f64; 6]]> = references.iter().map(Reference::samples).collect();
     let plant = chain.chain(Variant::Exact)?;
     Ok(studies::tune_washout(
-        chain.definition(),
         &plant,
+        &chain.layout()?,
         &samples,
         &start,
         budget,

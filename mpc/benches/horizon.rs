@@ -44,7 +44,14 @@ fn main() {
             b.solver_iterations_mean
         );
     }
-    let washout = || Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let washout = || {
+        Washout::new(
+            &Hexapod::crp(),
+            &common::layout(),
+            WashoutSettings::default(),
+        )
+        .unwrap()
+    };
     let (a, b) = (
         run(&mut washout(), 0.05, &step),
         run(&mut washout(), 0.05, &sine),

@@ -103,17 +103,6 @@ pub enum Error {
         /// Why.
         reason: &'static str,
     },
-    /// The washout could not compile the legs of a chain with a hexapod
-    /// geometry for its safety check.
-    #[error(
-        "the washout cannot compile the legs of chain `{chain}` for its safety check: {message}"
-    )]
-    LegCheck {
-        /// The chain's name.
-        chain: String,
-        /// The compiler's error.
-        message: String,
-    },
     /// The washout tuning's optimiser (argmin) failed.
     #[error("the washout tuning's optimiser failed: {0}")]
     Optimizer(String),

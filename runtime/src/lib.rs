@@ -45,11 +45,13 @@
 #![warn(missing_docs)]
 
 mod chain;
+mod layout;
 mod legs;
 mod limits;
 mod outputs;
 
 pub use chain::{state_arrays, Chain};
+pub use layout::{HexapodJoints, Layout};
 pub use legs::{HexapodLimits, LegLimits, LegOutputs, Legs};
 pub use limits::Limits;
 pub use outputs::Outputs;

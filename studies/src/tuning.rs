@@ -66,12 +66,11 @@ use std::cell::RefCell;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::neldermead::NelderMead;
-use kinematics_gen::{Chain as ChainDef, Stage};
 
 use crate::integrator;
 use crate::simulate::{simulate, Simulation};
 use mpc::{Chain, Error, Settings, State};
-use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
+use washout::{Layout, Washout, WashoutSettings, WashoutSettingsBuilder};
 
 /// Weight of a constraint excess in the penalised objective (an excess of
 /// 0.1 % of a range costs more than the objective of any run here).
@@ -430,13 +429,12 @@ impl Param {
         (u / (1.0 - u)).ln()
     }
 
-    /// The parameters chain `def` uses.
-    fn used_by(def: &ChainDef) -> Vec<Param> {
-        let has = |s: Stage| def.stages().contains(&s);
+    /// The parameters a chain of `layout` uses.
+    fn used_by(layout: &Layout) -> Vec<Param> {
         let (rails, yaw, hex) = (
-            has(Stage::XyDrive),
-            has(Stage::YawDrive),
-            has(Stage::Hexapod),
+            layout.rails.is_some(),
+            layout.yaw_drive.is_some(),
+            layout.hexapod.is_some(),
         );
         let mut p: Vec<Param> = Vec::new();
         if hex {
@@ -507,8 +505,8 @@ struct Best {
 
 /// What the search needs: the chain, the drives and the constraints.
 struct Problem<'a> {
-    def: &'a ChainDef,
     plant: &'a dyn Chain,
+    layout: &'a Layout,
     references: &'a [&'a [[f64; 6]]],
     start: WashoutSettings,
     params: Vec<Param>,
@@ -550,7 +548,7 @@ impl Problem<'_> {
             .map(|r| (*r, true))
             .chain(self.tuning.checks().iter().map(|c| (c.as_slice(), false)));
         for (k, (reference, in_objective)) in drives.enumerate() {
-            let mut washout = Washout::new(self.def, settings.clone())?;
+            let mut washout = Washout::new(self.plant, self.layout, settings.clone())?;
             let sim = simulate(self.plant, &mut washout, reference, &initial);
             if in_objective {
                 let t = sim.records().len() as f64 * sim.dt();
@@ -648,7 +646,7 @@ impl CostFunction for Problem<'_> {
     }
 }
 
-/// Tunes the washout of chain `def` (driving `plant`, its model) on the
+/// Tunes the washout of `plant` with the DoF roles of `layout` on the
 /// `references` (each run from the neutral state), starting from `start`
 /// (each tuned parameter clamped into its search range),
 /// within the budget and constraints of `tuning` (see the module docs);
@@ -659,17 +657,17 @@ impl CostFunction for Problem<'_> {
 /// use kinematics_gen::{Preset, Variant};
 /// use washout::WashoutSettings;
 /// use studies::{tune_washout, Scenario, TuningSettings};
-/// let def = Preset::Hexapod.chain();
+/// let layout = Preset::Hexapod.chain().layout().unwrap();
 /// let plant = presets::chain(Preset::Hexapod.name(), Variant::Exact.name()).expect("a generated preset");
 /// let corner = Scenario::Corner.reference(0.05).unwrap();
 /// let budget = TuningSettings::builder().evaluations(40).build().unwrap();
-/// let t = tune_washout(&def, plant, &[corner.samples()], &WashoutSettings::default(), &budget, &mut |_, _| {})
+/// let t = tune_washout(plant, &layout, &[corner.samples()], &WashoutSettings::default(), &budget, &mut |_, _| {})
 ///     .unwrap();
 /// assert!(t.cost <= t.initial_cost);
 /// ```
 pub fn tune_washout(
-    def: &ChainDef,
     plant: &dyn Chain,
+    layout: &Layout,
     references: &[&[[f64; 6]]],
     start: &WashoutSettings,
     tuning: &TuningSettings,
@@ -693,7 +691,7 @@ pub fn tune_washout(
             reason: "must index a drive (the objective's, then the checks)",
         });
     }
-    let params = Param::used_by(def);
+    let params = Param::used_by(layout);
     // A start outside the search ranges (a table tuned with other bounds)
     // is moved to the nearest point inside, so the result is inside them.
     let mut inside = start.to_builder();
@@ -705,14 +703,12 @@ pub fn tune_washout(
     let start = &inside.build()?;
     let x0: Vec<f64> = params.iter().map(|p| p.coordinate(p.get(start))).collect();
     let problem = Problem {
-        def,
         plant,
+        layout,
         references,
         start: start.clone(),
         params,
-        rails: (0..def.dofs().len())
-            .filter(|&i| def.stages()[def.stage_position(i).0] == Stage::XyDrive)
-            .collect(),
+        rails: layout.rails.map_or_else(Vec::new, Vec::from),
         tuning,
         best: RefCell::new(Best {
             evaluations: 0,

@@ -1,5 +1,5 @@
 //! The washout's leg evaluation for its safety check: the hexapod's six
-//! legs in closed form from its own DoFs (kinematics-gen's geometry,
+//! legs in closed form from its own DoFs (the layout's joints,
 //! docs/CONVENTIONS.md "Hexapod legs"), so the check along the braking
 //! path costs no tape interpretation. Equal to the chain's tapes to
 //! round-off (`legs_match_the_tapes` below).
@@ -17,8 +17,7 @@
 //! ∂l/∂t = d / l,   ∂l/∂α = (d / l)·(a_α × u).
 //! ```
 
-use cuegen_runtime::{HexapodLimits, LegLimits, LegOutputs, Legs};
-use kinematics_gen::HexapodGeometry;
+use cuegen_runtime::{HexapodJoints, HexapodLimits, LegLimits, LegOutputs, Legs};
 
 /// A hexapod's legs in closed form (see the module docs), with the limits
 /// and Jacobian pattern of the chain's own leg evaluation.
@@ -38,30 +37,30 @@ pub(crate) struct HexapodLegs {
 }
 
 impl HexapodLegs {
-    /// The legs of `geometry` for the hexapod at chain DoFs `dofs`, with the
-    /// limits and pattern of `chain_legs` (the chain's evaluation, whose
-    /// columns are those DoFs).
-    pub(crate) fn new(geometry: &HexapodGeometry, dofs: [usize; 6], chain_legs: &dyn Legs) -> Self {
+    /// The legs of `joints` for the hexapod at chain DoFs `dofs`, with the
+    /// limits and pattern of `chain_legs` (the chain's evaluation); `None`
+    /// if its columns are not all among those DoFs.
+    pub(crate) fn new(
+        joints: &HexapodJoints,
+        dofs: [usize; 6],
+        chain_legs: &dyn Legs,
+    ) -> Option<Self> {
         let cols = chain_legs.leg_jacobian_cols().to_vec();
         let pose_of = cols
             .iter()
-            .map(|c| {
-                dofs.iter()
-                    .position(|d| d == c)
-                    .expect("the legs depend on the hexapod's DoFs only")
-            })
-            .collect();
-        HexapodLegs {
-            base: geometry.base_joints,
-            platform: geometry.platform_joints,
-            height: geometry.neutral_height,
+            .map(|c| dofs.iter().position(|d| d == c))
+            .collect::<Option<_>>()?;
+        Some(HexapodLegs {
+            base: joints.base,
+            platform: joints.platform,
+            height: joints.neutral_height,
             dofs,
             limits: *chain_legs.leg_limits(),
             hexapod_limits: chain_legs.hexapod_limits(),
             rows: chain_legs.leg_jacobian_rows().to_vec(),
             cols,
             pose_of,
-        }
+        })
     }
 
     /// Leg outputs and `∂l/∂pose` (rows: legs) at the hexapod's pose,
@@ -174,7 +173,7 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use kinematics_gen::{Preset, Stage, Variant};
+    use kinematics_gen::{Preset, Variant};
     use mpc::{Chain, RuntimeChain};
 
     /// On every preset with a geometry, at random poses, rates and
@@ -197,12 +196,11 @@ mod tests {
             let Some(geometry) = def.hexapod_geometry() else {
                 continue;
             };
+            let layout = def.layout().unwrap();
             let tape = RuntimeChain::new(&def, Variant::Exact).unwrap();
             let chain_legs = tape.legs().unwrap();
-            let dofs: Vec<usize> = (0..def.dofs().len())
-                .filter(|&i| def.stages()[def.stage_position(i).0] == Stage::Hexapod)
-                .collect();
-            let legs = HexapodLegs::new(geometry, dofs.clone().try_into().unwrap(), chain_legs);
+            let (joints, dofs) = (layout.hexapod_joints.unwrap(), layout.hexapod.unwrap());
+            let legs = HexapodLegs::new(&joints, dofs, chain_legs).unwrap();
             let n = def.dofs().len();
             let nnz = chain_legs.leg_jacobian_rows().len();
             for _ in 0..200 {

@@ -7,4 +7,5 @@
 mod legs;
 mod washout;
 
+pub use cuegen_runtime::{HexapodJoints, Layout};
 pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};

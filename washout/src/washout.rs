@@ -4,15 +4,12 @@
 //!
 //! # DoF roles
 //!
-//! Roles come from the chain definition's stages, not from DoF names or
-//! presets ([`kinematics_gen::Chain::stage_position`]): the xy-drive's two
-//! DoFs are the *rails*, the yaw-drive's DoF the *yaw-drive*, the hexapod's
-//! six the hexapod translations, roll, pitch and yaw, however they are
-//! named or ordered. Generic prismatic and revolute joints are held at
-//! neutral (a chain of nothing else is rejected); fixed offsets are
-//! allowed if they do not rotate. At most one
-//! stage of each kind; an xy-drive must sit below the hexapod (its axes
-//! would tilt otherwise). The yaw-drive may sit below the hexapod (Ruby
+//! Roles come from the chain's [`Layout`], not from DoF names: the rails
+//! of an xy-drive, a yaw-drive, the hexapod's translations, roll, pitch
+//! and yaw (`kinematics_gen::Chain::layout` reads them from a definition's
+//! stages; a chain built in code states them). Every other DoF is held at
+//! neutral (a chain with none of those roles is rejected). An xy-drive
+//! sits below the hexapod. The yaw-drive may sit below the hexapod (Ruby
 //! Space: the hexapod translates in the turning frame) or above it
 //! (Sapphire Space: the cabin turns on the platform).
 //!
@@ -105,14 +102,14 @@
 
 use std::path::Path;
 
-use cuegen_runtime::Legs;
-use kinematics_gen::{Chain as ChainDef, ConfigError, Stage, Variant};
+use cuegen_runtime::{Layout, Legs};
+use kinematics_gen::ConfigError;
 use serde::Deserialize;
 use toml::Spanned;
 
 use mpc::{
     check_positive, integrate, Chain, Command, Envelope, Error, FallbackAction, FallbackReason,
-    MotionCueing, RuntimeChain, State, Status, MAX_DOF,
+    MotionCueing, State, Status, MAX_DOF,
 };
 
 use crate::legs::HexapodLegs;
@@ -659,98 +656,41 @@ enum Role {
     Neutral,
 }
 
-/// Which stages the chain has and how they are stacked.
-#[derive(Clone, Copy, Debug)]
-struct Layout {
-    /// DoF indices of the xy-drive's x and y.
-    rails: Option<[usize; 2]>,
-    /// DoF index of the yaw-drive.
-    yaw_drive: Option<usize>,
-    /// DoF indices of the hexapod's `x_h, y_h, z_h, phi, theta, psi`.
-    hexapod: Option<[usize; 6]>,
-    /// The yaw-drive sits above the hexapod (turns the cabin on the platform).
-    yaw_above: bool,
-    /// The xy-drive rides on the yaw-drive.
-    rails_on_yaw: bool,
-}
-
-impl Layout {
-    fn new(def: &ChainDef) -> Result<(Self, Vec<Role>), Error> {
-        let unsupported = |reason: &'static str| Error::UnsupportedChain { reason };
-        let mut order = Vec::new();
-        for (k, stage) in def.stages().iter().enumerate() {
-            match stage {
-                Stage::XyDrive | Stage::YawDrive | Stage::Hexapod => {
-                    if order.iter().any(|(_, s)| *s == stage) {
-                        return Err(unsupported(
-                            "the washout drives at most one xy-drive, yaw-drive and hexapod",
-                        ));
-                    }
-                    order.push((k, stage));
-                }
-                Stage::Offset { rotation, .. } if rotation.iter().any(|a| *a != 0.0) => {
-                    return Err(unsupported(
-                        "a rotating offset stage turns the axes the washout maps to",
-                    ));
-                }
-                _ => {}
-            }
-        }
-        let position = |s: &Stage| order.iter().position(|(_, o)| *o == s);
-        let (xy, yaw, hex) = (
-            position(&Stage::XyDrive),
-            position(&Stage::YawDrive),
-            position(&Stage::Hexapod),
-        );
-        if (xy, yaw, hex) == (None, None, None) {
-            return Err(unsupported(
-                "it drives an xy-drive, a yaw-drive or a hexapod, and the chain has none",
-            ));
-        }
-        if let (Some(xy), Some(hex)) = (xy, hex) {
-            if xy > hex {
-                return Err(unsupported(
-                    "an xy-drive above a hexapod would tilt with it",
-                ));
-            }
-        }
-        let mut layout = Layout {
-            rails: None,
-            yaw_drive: None,
-            hexapod: None,
-            yaw_above: matches!((yaw, hex), (Some(y), Some(h)) if y > h),
-            rails_on_yaw: matches!((yaw, xy), (Some(y), Some(x)) if y < x),
-        };
-        let mut rails = [usize::MAX; 2];
-        let mut hexapod = [usize::MAX; 6];
-        let roles = (0..def.dofs().len())
-            .map(|i| {
-                let (stage, j) = def.stage_position(i);
-                match def.stages()[stage] {
-                    Stage::XyDrive => {
-                        rails[j] = i;
-                        Role::Rail(j)
-                    }
-                    Stage::YawDrive => {
-                        layout.yaw_drive = Some(i);
-                        Role::YawDrive
-                    }
-                    Stage::Hexapod => {
-                        hexapod[j] = i;
-                        if j < 3 {
-                            Role::Translation(j)
-                        } else {
-                            Role::Rotation(j - 3)
-                        }
-                    }
-                    _ => Role::Neutral,
-                }
-            })
-            .collect();
-        layout.rails = xy.map(|_| rails);
-        layout.hexapod = hex.map(|_| hexapod);
-        Ok((layout, roles))
+/// The role of every one of `dof` DoFs in `layout`; an error if the
+/// layout gives none or names a DoF the chain does not have, or one twice.
+fn roles(layout: &Layout, dof: usize) -> Result<Vec<Role>, Error> {
+    let unsupported = |reason: &'static str| Error::UnsupportedChain { reason };
+    if (layout.rails, layout.yaw_drive, layout.hexapod) == (None, None, None) {
+        return Err(unsupported(
+            "it drives an xy-drive, a yaw-drive or a hexapod, and the chain has none",
+        ));
     }
+    let mut roles = vec![Role::Neutral; dof];
+    let rails = layout
+        .rails
+        .into_iter()
+        .flatten()
+        .zip([0, 1].map(Role::Rail));
+    let yaw = layout.yaw_drive.into_iter().map(|i| (i, Role::YawDrive));
+    let hexapod = layout.hexapod.into_iter().flatten().zip([
+        Role::Translation(0),
+        Role::Translation(1),
+        Role::Translation(2),
+        Role::Rotation(0),
+        Role::Rotation(1),
+        Role::Rotation(2),
+    ]);
+    for (i, role) in rails.chain(yaw).chain(hexapod) {
+        match roles.get_mut(i) {
+            Some(r) if *r == Role::Neutral => *r = role,
+            _ => {
+                return Err(unsupported(
+                    "its layout names a DoF the chain does not have, or one DoF twice",
+                ))
+            }
+        }
+    }
+    Ok(roles)
 }
 
 /// Tilt coordination of one axis: a critically damped second-order
@@ -829,8 +769,8 @@ impl Filters {
     }
 }
 
-/// Classical washout with tilt coordination (see the module docs) for a
-/// chain definition's xy-drive, yaw-drive and hexapod.
+/// Classical washout with tilt coordination (see the module docs) for the
+/// xy-drive, yaw-drive and hexapod of a chain's [`Layout`].
 ///
 /// # Example
 ///
@@ -839,11 +779,11 @@ impl Filters {
 /// use mpc::{MotionCueing, State};
 /// use washout::{Washout, WashoutSettings};
 /// use studies::simulate;
-/// let def = Preset::SapphireSpace.chain();
-/// let mut w = Washout::new(&def, WashoutSettings::default()).unwrap();
+/// let layout = Preset::SapphireSpace.chain().layout().unwrap();
+/// let plant = presets::chain(Preset::SapphireSpace.name(), Variant::Exact.name()).expect("a generated preset");
+/// let mut w = Washout::new(plant, &layout, WashoutSettings::default()).unwrap();
 /// let cmd = w.step(&State::neutral(9).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
 /// assert!(cmd.qdd()[0] > 0.0 && cmd.qdd()[3] > 0.0); // rails and hexapod surge
-/// let plant = presets::chain(Preset::SapphireSpace.name(), Variant::Exact.name()).expect("a generated preset");
 /// let run = simulate(plant, &mut w, &[[0.0, 0.0, 9.81, 0.0, 0.0, 0.0]; 20], &State::neutral(9).unwrap());
 /// assert_eq!(run.metrics().fallbacks, 0);
 /// ```
@@ -867,38 +807,37 @@ pub struct Washout {
 }
 
 impl Washout {
-    /// The washout of chain `def` (roles from its stages, limits, CRP
-    /// offset and gravity from the definition); fails for settings that do
-    /// not validate and chains it cannot drive (see the module docs).
-    pub fn new(def: &ChainDef, settings: WashoutSettings) -> Result<Self, Error> {
+    /// The washout of `chain` with the DoF roles, CRP offset and gravity
+    /// of `layout` (limits from the chain; with the layout's hexapod
+    /// joints and the chain's legs, the legs in its safety check); fails
+    /// for settings that do not validate and layouts it cannot drive (see
+    /// the module docs).
+    pub fn new(
+        chain: &dyn Chain,
+        layout: &Layout,
+        settings: WashoutSettings,
+    ) -> Result<Self, Error> {
         let settings = settings.to_builder().build()?;
-        let (layout, roles) = Layout::new(def)?;
-        let dofs = def.dofs();
-        let names: Vec<&str> = dofs.iter().map(|d| d.name.as_str()).collect();
-        let limits = def.limits();
-        let legs = match (def.hexapod_geometry(), layout.hexapod) {
-            (Some(geometry), Some(hexapod)) => {
-                // The tapes give the legs' limits and Jacobian pattern.
-                let tapes =
-                    RuntimeChain::new(def, Variant::Exact).map_err(|e| Error::LegCheck {
-                        chain: def.name().to_owned(),
-                        message: e.to_string(),
-                    })?;
-                tapes.legs().map(|l| HexapodLegs::new(geometry, hexapod, l))
-            }
+        let roles = roles(layout, chain.dof())?;
+        let legs = match (layout.hexapod_joints, layout.hexapod, chain.legs()) {
+            (Some(joints), Some(hexapod), Some(chain_legs)) => Some(
+                HexapodLegs::new(&joints, hexapod, chain_legs).ok_or(Error::UnsupportedChain {
+                    reason: "its legs depend on DoFs other than the layout's hexapod",
+                })?,
+            ),
             _ => None,
         };
-        let envelope = Envelope::new(&limits, &names, settings.dt)?
+        let envelope = Envelope::new(chain.limits(), chain.dof_names(), settings.dt)?
             .with_legs(legs.as_ref().map(|l| l as &dyn Legs));
         Ok(Washout {
             filters: Filters::new(&settings),
-            desired: vec![(0.0, 0.0); names.len()],
+            desired: vec![(0.0, 0.0); chain.dof()],
             settings,
             envelope,
-            layout,
+            layout: *layout,
             roles,
-            r: def.crp_offset(),
-            gravity: def.gravity(),
+            r: layout.crp_offset,
+            gravity: layout.gravity,
             legs,
             fallbacks: 0,
         })
@@ -929,7 +868,7 @@ impl Washout {
         let [phi, theta, psi] = [3, 4, 5].map(|j| at(hex.map(|h| h[j])));
         // 1. Tilt coordination, in the platform frame.
         let f_t = [0, 1].map(|c| s.tilt_gain * r[c]);
-        let f_p = if lay.yaw_above {
+        let f_p = if lay.yaw_drive_above_hexapod {
             [c_d * f_t[0] - s_d * f_t[1], s_d * f_t[0] + c_d * f_t[1]]
         } else {
             f_t
@@ -966,7 +905,7 @@ impl Washout {
         // platform's `e_z` in the inertial frame, whose Euler rate is `ψ̇_d`.
         let mut euler = if hex.is_none() {
             [0.0; 3]
-        } else if lay.yaw_above {
+        } else if lay.yaw_drive_above_hexapod {
             let p = [c_d * w_hp[0] - s_d * w_hp[1], s_d * w_hp[0] + c_d * w_hp[1]];
             euler_rates(phi, theta, [p[0], p[1], yaw - yaw_drive])
         } else {
@@ -978,7 +917,14 @@ impl Washout {
         euler[0] += tilt_rate[0];
         euler[1] += tilt_rate[1];
         // The body rates this commands (what the lever arm sees).
-        let omega = body_rates(phi, theta, euler, psi_d, yaw_drive, lay.yaw_above);
+        let omega = body_rates(
+            phi,
+            theta,
+            euler,
+            psi_d,
+            yaw_drive,
+            lay.yaw_drive_above_hexapod,
+        );
         let omega_dot: [f64; 3] = std::array::from_fn(|c| (omega[c] - f.omega[c]) / dt);
         f.omega = omega;
         // 3. Lever arm of the cabin's rotation at the head.
@@ -1032,13 +978,13 @@ impl Washout {
             .yaw_drive
             .map_or(0.0, |i| rate_to_accel(i, yaw_drive, &self.desired));
         let (yaw_rate, yaw_on_base) = match lay.yaw_drive {
-            Some(i) if !lay.yaw_above => (state.qd()[i], true),
+            Some(i) if !lay.yaw_drive_above_hexapod => (state.qd()[i], true),
             _ => (0.0, false),
         };
         for (i, role) in self.roles.iter().enumerate() {
             a[i] = match *role {
                 Role::Rail(c) => {
-                    let v = if lay.rails_on_yaw {
+                    let v = if lay.rails_on_yaw_drive {
                         [
                             c_d * rail[0] + s_d * rail[1],
                             -s_d * rail[0] + c_d * rail[1],
@@ -1086,7 +1032,7 @@ fn attitude(psi_d: f64, phi: f64, theta: f64, psi: f64, lay: Layout) -> [[f64; 3
     let ry = [[ct, 0.0, st], [0.0, 1.0, 0.0], [-st, 0.0, ct]];
     let rx = [[1.0, 0.0, 0.0], [0.0, cf, -sf], [0.0, sf, cf]];
     let hexapod = mul(&mul(&rz(psi), &ry), &rx);
-    if lay.yaw_above {
+    if lay.yaw_drive_above_hexapod {
         mul(&hexapod, &rz(psi_d))
     } else {
         mul(&rz(psi_d), &hexapod)
@@ -1207,6 +1153,8 @@ fn fallback(reason: FallbackReason, action: FallbackAction) -> Status {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kinematics_gen::{Chain as ChainDef, Variant};
+    use mpc::RuntimeChain;
 
     /// The bilinear high-pass removes a constant (zero DC gain), the
     /// low-pass passes it (unit DC gain), and the complementary pair sums
@@ -1239,6 +1187,12 @@ mod tests {
             let sum = low.apply(x) + high.apply(x);
             assert!((sum - x).abs() < 1e-12, "{k}: {sum} vs {x}");
         }
+    }
+
+    /// The washout of chain definition `def` on its tape chain.
+    fn washout_of(def: &ChainDef, settings: WashoutSettings) -> Washout {
+        let chain = RuntimeChain::new(def, Variant::Exact).unwrap();
+        Washout::new(&chain, &def.layout().unwrap(), settings).unwrap()
     }
 
     /// The Sapphire Space without its xy-drive: the same chain with the
@@ -1278,8 +1232,8 @@ mod tests {
             let on = if k >= 10 { 1.0 } else { 0.0 };
             [-1.5 * on, 2.0 * on, 9.81, 0.0, 0.0, 0.0]
         };
-        let mut split = Washout::new(&with, matched.clone()).unwrap();
-        let mut alone = Washout::new(&without, matched).unwrap();
+        let mut split = washout_of(&with, matched.clone());
+        let mut alone = washout_of(&without, matched);
         let (mut a9, mut a7) = ([0.0; 9], [0.0; 7]);
         for k in 0..400 {
             split.desired_accelerations(&s9, &step(k), &mut a9);
@@ -1299,8 +1253,7 @@ mod tests {
         }
         // The defaults: rails at 1 rad/s and 0.2 rad/s, the hexapod at 2.5
         // and 0.5, crossover 1 rad/s. Displacements by double integration.
-        let mut w =
-            Washout::new(&with, WashoutSettings::builder().dt(dt).build().unwrap()).unwrap();
+        let mut w = washout_of(&with, WashoutSettings::builder().dt(dt).build().unwrap());
         let (mut p, mut v) = ([0.0; 9], [0.0; 9]);
         let (mut peak, mut late) = ([0.0f64; 9], [0.0f64; 9]);
         for k in 0..600 {
@@ -1443,11 +1396,10 @@ mod tests {
         let (angles, rates) = ([0.2, 0.3, -0.25, 0.4], [0.7, -0.5, 0.3, -0.6]);
         for yaw_above in [false, true] {
             let lay = Layout {
-                rails: None,
                 yaw_drive: Some(0),
                 hexapod: Some([1, 2, 3, 4, 5, 6]),
-                yaw_above,
-                rails_on_yaw: false,
+                yaw_drive_above_hexapod: yaw_above,
+                ..Layout::default()
             };
             let at = |t: f64| {
                 let a: [f64; 4] = std::array::from_fn(|i| angles[i] + rates[i] * t);

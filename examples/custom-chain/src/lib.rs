@@ -18,20 +18,27 @@ pub fn cue(scenario: studies::Scenario) -> Result<studies::Metrics, Box<dyn std:
     Ok(run.metrics())
 }
 
+/// The washout's view of the rail hexapod, stated in code: the hexapod's
+/// six DoFs after the rail (the rail and the yaw table have no role and
+/// are held at neutral), the head and gravity of the generated module.
+pub fn layout() -> washout::Layout {
+    washout::Layout {
+        hexapod: Some([1, 2, 3, 4, 5, 6]),
+        crp_offset: rail_hexapod::exact::CRP_OFFSET,
+        gravity: rail_hexapod::exact::GRAVITY,
+        ..washout::Layout::default()
+    }
+}
+
 /// The classical washout (default settings) on the same chain and
-/// scenario, the baseline of [`cue`]; it reads the DoF roles from the
-/// chain's definition (its stages).
+/// scenario, the baseline of [`cue`], with the DoF roles of [`layout`].
 pub fn washout(
     scenario: studies::Scenario,
 ) -> Result<studies::Metrics, Box<dyn std::error::Error>> {
     let chain = &rail_hexapod::exact::CHAIN;
-    let definition = kinematics_gen::parse_config(
-        include_str!("../rail-hexapod.toml"),
-        std::path::Path::new("rail-hexapod.toml"),
-    )?;
     let settings = washout::WashoutSettings::default();
     let reference = scenario.reference(settings.dt())?;
-    let mut controller = washout::Washout::new(&definition, settings)?;
+    let mut controller = washout::Washout::new(chain, &layout(), settings)?;
     let initial = mpc::State::neutral(rail_hexapod::exact::DOF)?;
     Ok(studies::simulate(chain, &mut controller, reference.samples(), &initial).metrics())
 }

@@ -3,6 +3,7 @@
 //! Stands in for the generated chains until they exist.
 #![allow(dead_code)] // every test binary uses a different part of this module
 
+use cuegen_runtime::Layout;
 use kinematics_gen::{Preset, Variant};
 use mpc::{integrate, Chain, Limits, Settings, State, MAX_DOF};
 use studies::{simulate, Metrics, Scenario};
@@ -50,30 +51,15 @@ pub fn limits() -> Limits {
     }
 }
 
-/// The definition of the chain of [`Hexapod::crp`] (a hexapod stage with
-/// the test limits and [`CRP`]), for the washout, which reads the roles of
-/// its DoFs from the stages.
-pub fn definition() -> kinematics_gen::Chain {
-    let l = limits();
-    let mut b = kinematics_gen::Chain::builder("test-hexapod")
-        .stage(kinematics_gen::Stage::Hexapod)
-        .crp_offset(CRP)
-        .gravity(G);
-    for (i, name) in NAMES.iter().enumerate() {
-        let range = |lo: &[f64], hi: &[f64]| kinematics_gen::Range {
-            min: lo[i],
-            max: hi[i],
-        };
-        b = b.limits(
-            name,
-            kinematics_gen::DofLimits {
-                position: range(&l.q_min, &l.q_max),
-                velocity: range(&l.qd_min, &l.qd_max),
-                acceleration: range(&l.qdd_min, &l.qdd_max),
-            },
-        );
+/// The washout's layout of [`Hexapod::crp`], stated in code: its six
+/// DoFs are the hexapod's, the head at [`CRP`].
+pub fn layout() -> Layout {
+    Layout {
+        hexapod: Some([0, 1, 2, 3, 4, 5]),
+        crp_offset: CRP,
+        gravity: G,
+        ..Layout::default()
     }
-    b.build().expect("the test hexapod is a valid chain")
 }
 
 impl Hexapod {

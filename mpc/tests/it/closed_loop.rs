@@ -25,7 +25,7 @@ fn run_mpc(mode: Mode, refs: &[[f64; 6]]) -> Simulation {
 
 fn run_washout(refs: &[[f64; 6]]) -> Simulation {
     let chain = Hexapod::crp();
-    let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let mut washout = Washout::new(&chain, &common::layout(), WashoutSettings::default()).unwrap();
     simulate(&chain, &mut washout, refs, &State::neutral(6).unwrap())
 }
 

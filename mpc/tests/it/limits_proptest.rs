@@ -112,7 +112,7 @@ proptest! {
         let mut mpc = Mpc::new(&chain, settings).unwrap();
         let neutral = State::neutral(6).unwrap();
         check(&simulate(&chain, &mut mpc, &refs, &neutral), &refs, HORIZON);
-        let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+        let mut washout = Washout::new(&chain, &common::layout(), WashoutSettings::default()).unwrap();
         check(&simulate(&chain, &mut washout, &refs, &neutral), &refs, 1);
     }
 }

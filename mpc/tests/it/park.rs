@@ -65,7 +65,7 @@ fn wrong_sized_state_gets_the_same_answer_from_park_and_washout() {
     use washout::{Washout, WashoutSettings};
     let chain = Hexapod::at(CRP);
     let mut park = Park::new(&chain, 0.05, 0.25).unwrap();
-    let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let mut washout = Washout::new(&chain, &common::layout(), WashoutSettings::default()).unwrap();
     let rest = [[0.0, 0.0, 9.81, 0.0, 0.0, 0.0]];
     let wrong = State::neutral(4).unwrap();
     let (p, w) = (park.step(&wrong, &rest), washout.step(&wrong, &rest));

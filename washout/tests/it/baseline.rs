@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::common::REST;
-use crate::global_washout;
+use crate::{global_washout, tape_washout};
 use kinematics_gen::{parse_config, Preset, Stage, Variant};
 use mpc::perception::SPECIFIC_FORCE;
 use mpc::{MotionCueing, State};
@@ -26,7 +26,8 @@ fn global_tuning_stays_inside_the_workspace() {
             presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         for &scenario in Scenario::ALL {
             let reference = scenario.reference(dt).unwrap();
-            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
+            let mut w =
+                Washout::new(plant, &def.layout().unwrap(), global_washout(preset, dt)).unwrap();
             let sim = simulate(
                 plant,
                 &mut w,
@@ -80,10 +81,7 @@ fn roles_come_from_the_stages_not_the_names() {
     let perm = [8, 7, 6, 3, 4, 5, 0, 1, 2];
     let def = Preset::SapphireSpace.chain();
     let s = WashoutSettings::default();
-    let (mut a, mut b) = (
-        Washout::new(&def, s.clone()).unwrap(),
-        Washout::new(&other, s).unwrap(),
-    );
+    let (mut a, mut b) = (tape_washout(&def, s.clone()), tape_washout(&other, s));
     let mut state = State::neutral(9).unwrap();
     for k in 0..60 {
         let t = k as f64 * 0.05;
@@ -167,8 +165,8 @@ fn tuning_improves_its_objective_within_its_constraints() {
     let corner = Scenario::Corner.reference(0.05).unwrap();
     let budget = TuningSettings::builder().evaluations(150).build().unwrap();
     let t = tune_washout(
-        &def,
         plant,
+        &def.layout().unwrap(),
         &[corner.samples()],
         &WashoutSettings::default(),
         &budget,
@@ -183,7 +181,7 @@ fn tuning_improves_its_objective_within_its_constraints() {
     assert!(t.feasible && t.peak_use <= 0.95 && t.fallbacks == 0 && t.limit_violations == 0);
     assert!(t.evaluations <= 150 + 2 * 16);
     // The result is what it claims: rerun it.
-    let mut w = Washout::new(&def, t.settings.clone()).unwrap();
+    let mut w = Washout::new(plant, &def.layout().unwrap(), t.settings.clone()).unwrap();
     let sim = simulate(plant, &mut w, corner.samples(), &State::neutral(9).unwrap());
     assert!((studies::tracking_cost(&sim, budget.objective()) - t.cost).abs() < 1e-9 * t.cost);
     assert_eq!(sim.metrics().fallbacks, 0);
@@ -220,8 +218,8 @@ fn check_drives_and_rail_use_drives_constrain_the_search() {
     assert_eq!(budget.checks().len(), 1);
     let start = global_washout(Preset::RubySpace, dt);
     let t = tune_washout(
-        &def,
         plant,
+        &def.layout().unwrap(),
         &[corner.samples(), lane.samples()],
         &start,
         &budget,
@@ -230,7 +228,7 @@ fn check_drives_and_rail_use_drives_constrain_the_search() {
     .unwrap();
     assert!(t.feasible, "{t:?}");
     let run = |reference: &[[f64; 6]]| {
-        let mut w = Washout::new(&def, t.settings.clone()).unwrap();
+        let mut w = Washout::new(plant, &def.layout().unwrap(), t.settings.clone()).unwrap();
         simulate(plant, &mut w, reference, &State::neutral(9).unwrap())
     };
     let (c, l, h) = (run(corner.samples()), run(lane.samples()), run(&held));
@@ -258,7 +256,15 @@ fn check_drives_and_rail_use_drives_constrain_the_search() {
         .rail_use_drives(vec![2])
         .build()
         .unwrap();
-    assert!(tune_washout(&def, plant, &drives, &start, &bad, &mut |_, _| {}).is_err());
+    assert!(tune_washout(
+        plant,
+        &def.layout().unwrap(),
+        &drives,
+        &start,
+        &bad,
+        &mut |_, _| {}
+    )
+    .is_err());
     let ratio = |k| {
         let b = TuningSettings::builder()
             .evaluations(5)
@@ -266,7 +272,14 @@ fn check_drives_and_rail_use_drives_constrain_the_search() {
             .max_fx_ratio(k, 2.0)
             .build()
             .unwrap();
-        tune_washout(&def, plant, &drives, &start, &b, &mut |_, _| {})
+        tune_washout(
+            plant,
+            &def.layout().unwrap(),
+            &drives,
+            &start,
+            &b,
+            &mut |_, _| {},
+        )
     };
     assert!(ratio(2).is_ok() && ratio(3).is_err());
     assert!(TuningSettings::builder()
@@ -280,7 +293,7 @@ fn check_drives_and_rail_use_drives_constrain_the_search() {
 fn rest_gives_no_motion() {
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let mut w = Washout::new(&def, global_washout(preset, 0.01)).unwrap();
+        let mut w = tape_washout(&def, global_washout(preset, 0.01));
         let state = State::neutral(def.dofs().len()).unwrap();
         for _ in 0..10 {
             assert!(w.step(&state, &[REST]).qdd().iter().all(|&u| u == 0.0));
@@ -345,7 +358,8 @@ fn shipped_tuning_renders_sustained_cues() {
             ("lane change", Scenario::LaneChange.reference(dt).unwrap()),
         ];
         for (name, reference) in &drives {
-            let mut w = Washout::new(&def, global_washout(preset, dt)).unwrap();
+            let mut w =
+                Washout::new(plant, &def.layout().unwrap(), global_washout(preset, dt)).unwrap();
             let sim = simulate(
                 plant,
                 &mut w,
@@ -456,7 +470,7 @@ fn braking_stop_tilts_back() {
         let plant =
             presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let s = global_washout(preset, dt);
-        let mut w = Washout::new(&def, s.clone()).unwrap();
+        let mut w = Washout::new(plant, &def.layout().unwrap(), s.clone()).unwrap();
         let sim = simulate(
             plant,
             &mut w,

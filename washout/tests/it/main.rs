@@ -11,8 +11,16 @@ mod reference;
 mod safety;
 mod set_up;
 
-use kinematics_gen::Preset;
-use washout::{WashoutSettings, WashoutSettingsBuilder};
+use kinematics_gen::{Chain as ChainDef, Preset, Variant};
+use mpc::RuntimeChain;
+use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
+
+/// The washout of the chain definition `def` on its tape chain, with the
+/// layout of its stages.
+pub fn tape_washout(def: &ChainDef, settings: WashoutSettings) -> Washout {
+    let chain = RuntimeChain::new(def, Variant::Exact).expect("a chain the tapes compile");
+    Washout::new(&chain, &def.layout().expect("a layout"), settings).expect("a washout")
+}
 
 /// The global washout tuning a preset's config ships, at step `dt`.
 pub fn global_washout(preset: Preset, dt: f64) -> WashoutSettings {

@@ -435,7 +435,8 @@ fn matches_a_second_implementation() {
         ] {
             for scenario in [Scenario::Braking, Scenario::Corner, Scenario::LaneChange] {
                 let reference = scenario.reference(dt).unwrap();
-                let mut washout = Washout::new(&def, settings.clone()).unwrap();
+                let mut washout =
+                    Washout::new(plant, &def.layout().unwrap(), settings.clone()).unwrap();
                 let n = def.dofs().len();
                 let sim = simulate(
                     plant,
@@ -539,7 +540,7 @@ fn tilt_rises_at_its_rate_limit_to_the_tilted_share_of_gravity() {
             .into_iter()
             .fold(f64::INFINITY, f64::min);
             let seconds = 20.0 + target.abs() / limit + 30.0 / slowest;
-            let mut w = Washout::new(&def, settings.clone()).unwrap();
+            let mut w = Washout::new(plant, &def.layout().unwrap(), settings.clone()).unwrap();
             let reference = held(force, seconds, dt);
             let sim = simulate(plant, &mut w, &reference, &State::neutral(n).unwrap());
             let m = sim.metrics();

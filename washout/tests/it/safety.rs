@@ -126,7 +126,7 @@ proptest! {
         let settings = if shipped { global_washout(preset, DT) } else { drawn(&u) };
         let def = preset.chain();
         let plant = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
-        let mut washout = Washout::new(&def, settings).unwrap();
+        let mut washout = Washout::new(plant, &def.layout().unwrap(), settings).unwrap();
         let sim = simulate(plant, &mut washout, &refs, &State::neutral(plant.dof()).unwrap());
         let m = sim.metrics();
         prop_assert_eq!(m.limit_violations, 0, "{} use {:?} legs {:?}", preset, m.workspace_use, m.max_leg_use);
@@ -159,7 +159,7 @@ fn refused_commands_brake_inside_the_workspace() {
         let plant =
             presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let settings = WashoutSettings::builder().dt(DT).build().unwrap();
-        let mut washout = Washout::new(&def, settings).unwrap();
+        let mut washout = Washout::new(plant, &def.layout().unwrap(), settings).unwrap();
         let sim = simulate(
             plant,
             &mut washout,

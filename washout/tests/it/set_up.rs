@@ -1,14 +1,18 @@
-//! Setting up the washout: DoF roles from the stages, chains it cannot
-//! drive and settings that do not validate, each error carrying its data.
+//! Setting up the washout: DoF roles from the stages or stated in code,
+//! chains it cannot drive and settings that do not validate, each error
+//! carrying its data.
 
+use crate::common::{Hexapod, CRP};
+use crate::tape_washout;
+use kinematics_gen::{DofLimits, Stage, UnsupportedLayout};
 use mpc::Error;
-use washout::{Washout, WashoutSettings};
+use washout::{Layout, Washout, WashoutSettings};
 
 /// The washout takes its DoF roles from the stages (a renamed hexapod
-/// works), rejects chains it cannot drive and settings that do not validate.
+/// works) or from a layout stated in code, rejects chains and layouts it
+/// cannot drive and settings that do not validate.
 #[test]
 fn washout_set_up_errors() {
-    use kinematics_gen::{DofLimits, Stage};
     let renamed = kinematics_gen::Chain::builder("renamed")
         .stage_named(
             Stage::Hexapod,
@@ -17,17 +21,42 @@ fn washout_set_up_errors() {
         .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
         .build()
         .unwrap();
-    assert!(Washout::new(&renamed, WashoutSettings::default()).is_ok());
+    assert_eq!(renamed.layout().unwrap().hexapod, Some([0, 1, 2, 3, 4, 5]));
+    tape_washout(&renamed, WashoutSettings::default());
     let two = kinematics_gen::Chain::builder("two")
         .stage(Stage::Hexapod)
         .stage_named(Stage::Hexapod, &["a", "b", "c", "d", "e", "f"])
         .limits_all(DofLimits::symmetric(0.3, 0.5, 5.0))
         .build()
         .unwrap();
-    assert!(matches!(
-        Washout::new(&two, WashoutSettings::default()).err(),
-        Some(Error::UnsupportedChain { .. })
-    ));
+    assert!(matches!(two.layout(), Err(UnsupportedLayout { .. })));
+    // A layout stated in code: a DoF the chain does not have, one DoF in
+    // two roles, or no role at all.
+    let chain = Hexapod::crp();
+    let hexapod = |dofs| Layout {
+        hexapod: Some(dofs),
+        crp_offset: CRP,
+        ..Layout::default()
+    };
+    assert!(Washout::new(
+        &chain,
+        &hexapod([0, 1, 2, 3, 4, 5]),
+        WashoutSettings::default()
+    )
+    .is_ok());
+    for layout in [
+        hexapod([0, 1, 2, 3, 4, 6]),
+        Layout {
+            yaw_drive: Some(5),
+            ..hexapod([0, 1, 2, 3, 4, 5])
+        },
+        Layout::default(),
+    ] {
+        assert!(matches!(
+            Washout::new(&chain, &layout, WashoutSettings::default()).err(),
+            Some(Error::UnsupportedChain { .. })
+        ));
+    }
     let err = WashoutSettings::builder()
         .hp_break(0.0)
         .build()

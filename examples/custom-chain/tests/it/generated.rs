@@ -54,3 +54,13 @@ fn generated_chain_matches_the_runtime_chain() {
         );
     }
 }
+
+/// The DoF roles stated in code for the washout are those the
+/// definition's stages give.
+#[test]
+fn stated_layout_is_the_definitions() {
+    assert_eq!(
+        custom_chain_example::layout(),
+        rail_hexapod().layout().unwrap()
+    );
+}
