@@ -1,0 +1,139 @@
+//! The rotations of the cabin: its attitude and body rates from the
+//! yaw-drive's and the hexapod's angles and rates, and the hexapod's Euler
+//! rates for given platform rates.
+
+use cuegen_runtime::Layout;
+
+/// `R_IB` of the rails, yaw-drive and hexapod (a held DoF is at neutral).
+pub(crate) fn attitude(psi_d: f64, phi: f64, theta: f64, psi: f64, lay: Layout) -> [[f64; 3]; 3] {
+    let rz = |a: f64| {
+        let (s, c) = a.sin_cos();
+        [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+    };
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let ry = [[ct, 0.0, st], [0.0, 1.0, 0.0], [-st, 0.0, ct]];
+    let rx = [[1.0, 0.0, 0.0], [0.0, cf, -sf], [0.0, sf, cf]];
+    let hexapod = mul(&mul(&rz(psi), &ry), &rx);
+    if lay.yaw_drive_above_hexapod {
+        mul(&hexapod, &rz(psi_d))
+    } else {
+        mul(&rz(psi_d), &hexapod)
+    }
+}
+
+fn mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Body rates of the cabin for the hexapod's Euler rates `euler` at roll
+/// `phi`, pitch `theta` and the yaw-drive's angle `psi_d` and rate
+/// `yaw_drive`, from `S(ω) = R_IBᵀ Ṙ_IB` of the two layouts: below the
+/// hexapod, `ω = W(φ, θ) [φ̇, θ̇, ψ̇ + ψ̇_d]`; above it,
+/// `ω = Rz(ψ_d)ᵀ W(φ, θ) [φ̇, θ̇, ψ̇] + ψ̇_d e_z`, with
+/// `W(φ, θ) d = [d₀ − sθ d₂, cφ d₁ + sφ cθ d₂, −sφ d₁ + cφ cθ d₂]`.
+pub(crate) fn body_rates(
+    phi: f64,
+    theta: f64,
+    euler: [f64; 3],
+    psi_d: f64,
+    yaw_drive: f64,
+    yaw_above: bool,
+) -> [f64; 3] {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let w = |d: [f64; 3]| {
+        [
+            d[0] - st * d[2],
+            cf * d[1] + sf * ct * d[2],
+            -sf * d[1] + cf * ct * d[2],
+        ]
+    };
+    if yaw_above {
+        let h = w(euler);
+        let (s, c) = psi_d.sin_cos();
+        [c * h[0] + s * h[1], -s * h[0] + c * h[1], h[2] + yaw_drive]
+    } else {
+        w([euler[0], euler[1], euler[2] + yaw_drive])
+    }
+}
+
+/// Euler rates `[φ̇, θ̇, ψ̇]` of the hexapod for platform rates `w`: the
+/// inverse of `ω = [φ̇ − sθ ψ̇, cφ θ̇ + sφ cθ ψ̇, −sφ θ̇ + cφ cθ ψ̇]`.
+pub(crate) fn euler_rates(phi: f64, theta: f64, w: [f64; 3]) -> [f64; 3] {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let psi_rate = (sf * w[1] + cf * w[2]) / ct;
+    [w[0] + st * psi_rate, cf * w[1] - sf * w[2], psi_rate]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `body_rates` is `S(ω) = R_IBᵀ Ṙ_IB` of `attitude`, by central
+    /// differences of the rotation along the rates (error O(h²) ≈ 1e-10),
+    /// with the yaw-drive below and above the hexapod.
+    #[test]
+    fn body_rates_are_those_of_the_composed_rotation() {
+        let (angles, rates) = ([0.2, 0.3, -0.25, 0.4], [0.7, -0.5, 0.3, -0.6]);
+        for yaw_above in [false, true] {
+            let lay = Layout {
+                yaw_drive: Some(0),
+                hexapod: Some([1, 2, 3, 4, 5, 6]),
+                yaw_drive_above_hexapod: yaw_above,
+                ..Layout::default()
+            };
+            let at = |t: f64| {
+                let a: [f64; 4] = std::array::from_fn(|i| angles[i] + rates[i] * t);
+                attitude(a[0], a[1], a[2], a[3], lay)
+            };
+            let h = 1e-5;
+            let (r, plus, minus) = (at(0.0), at(h), at(-h));
+            // S = Rᵀ Ṙ, Ṙ by central differences.
+            let s: [[f64; 3]; 3] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    (0..3)
+                        .map(|k| r[k][i] * (plus[k][j] - minus[k][j]) / (2.0 * h))
+                        .sum()
+                })
+            });
+            let want = [s[2][1], s[0][2], s[1][0]];
+            let [psi_d, phi, theta, _] = angles;
+            let euler = [rates[1], rates[2], rates[3]];
+            let got = body_rates(phi, theta, euler, psi_d, rates[0], yaw_above);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-9,
+                    "{yaw_above} {c}: {got:?} {want:?}"
+                );
+            }
+        }
+    }
+
+    /// `euler_rates` inverts the corrected eq. (4).
+    #[test]
+    fn euler_rates_invert_the_body_rates() {
+        let (phi, theta) = (0.3, -0.2);
+        let d = [0.1, -0.4, 0.25];
+        let (sf, cf) = f64::sin_cos(phi);
+        let (st, ct) = f64::sin_cos(theta);
+        let w = [
+            d[0] - st * d[2],
+            cf * d[1] + sf * ct * d[2],
+            -sf * d[1] + cf * ct * d[2],
+        ];
+        let back = euler_rates(phi, theta, w);
+        for c in 0..3 {
+            assert!((back[c] - d[c]).abs() < 1e-15);
+        }
+    }
+}
