@@ -1,7 +1,6 @@
 //! cuegen's integration tests: one module per capability, all in one
 //! test binary, so that the dependency tree is linked once rather than
 //! once per file.
-//! `tests/washout_baselines.rs` is a binary of its own for now.
 
 #[path = "../../codegen/tests/common/fixture.rs"]
 mod fixture;
@@ -28,3 +27,4 @@ mod generated_legs;
 mod generated_variants;
 mod paper_values;
 mod preset_fixtures;
+mod washout_baselines;

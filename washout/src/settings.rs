@@ -6,7 +6,7 @@ use std::path::Path;
 
 use kinematics_gen::ConfigError;
 use mpc::{check_positive, Error};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 /// Validated parameters of [`Washout`]; build them with
@@ -149,53 +149,23 @@ impl WashoutSettings {
     /// use washout::{WashoutSettings, WashoutSettingsBuilder};
     /// let s = WashoutSettings::builder().hp_break(0.3).build().unwrap();
     /// let text = s.to_toml();
-    /// assert!(text.starts_with("[washout]\n"));
+    /// assert!(text.starts_with("# Units:") && text.contains("\n[washout]\n"));
     /// let back = WashoutSettingsBuilder::from_config(&text, Path::new("t.toml")).unwrap();
     /// assert_eq!(back.build().unwrap().hp_break(), 0.3);
     /// ```
     pub fn to_toml(&self) -> String {
-        // Twelve decimals: exact enough to reproduce a run, short enough to
-        // read (and `3` °/s stays 3 after the degree conversion).
-        let r = |x: f64| format!("{:.12}", x).parse::<f64>().unwrap_or(x);
-        let v3 = |v: [f64; 3]| format!("[{}, {}, {}]", r(v[0]), r(v[1]), r(v[2]));
-        let v2 = |v: [f64; 2]| format!("[{}, {}]", r(v[0]), r(v[1]));
-        format!(
-            "[washout]\n\
-             translational_gain = {}\n\
-             hp_frequency = {}          # rad/s\n\
-             hp_damping = {}\n\
-             hp_break = {}              # rad/s\n\
-             rail_gain = {}\n\
-             rail_frequency = {}        # rad/s\n\
-             rail_break = {}            # rad/s\n\
-             rail_crossover = {}        # rad/s\n\
-             tilt_gain = {}\n\
-             tilt_frequency = {}        # rad/s\n\
-             tilt_rate_limit = {}       # deg/s\n\
-             tilt_acceleration_limit = {} # deg/s²\n\
-             rotation_gain = {}\n\
-             rate_frequency = {}        # rad/s\n\
-             yaw_frequency = {}         # rad/s\n\
-             yaw_crossover = {}         # rad/s\n\
-             tracking_frequency = {}    # rad/s\n",
-            v3(self.translational_gain),
-            v3(self.hp_frequency),
-            r(self.hp_damping),
-            r(self.hp_break),
-            v2(self.rail_gain),
-            v2(self.rail_frequency),
-            r(self.rail_break),
-            r(self.rail_crossover),
-            r(self.tilt_gain),
-            r(self.tilt_frequency),
-            r(self.tilt_rate_limit.to_degrees()),
-            r(self.tilt_acceleration_limit.to_degrees()),
-            r(self.rotation_gain),
-            r(self.rate_frequency),
-            r(self.yaw_frequency),
-            r(self.yaw_crossover),
-            r(self.tracking_frequency),
-        )
+        let mut table = Table::default();
+        macro_rules! put {
+            ($key:ident, $into_settings:expr, $into_table:expr) => {
+                table.$key = Some(Spanned::new(0..0, $into_table(self.$key).rounded()));
+            };
+        }
+        each_key!(put);
+        let file = File {
+            washout: Some(Spanned::new(0..0, table)),
+        };
+        let body = toml::to_string(&file).expect("a table of numbers is TOML");
+        format!("{UNITS}{body}")
     }
 }
 
@@ -233,17 +203,25 @@ impl Default for WashoutSettingsBuilder {
     }
 }
 
+/// The header of [`WashoutSettings::to_toml`]: the units of the table.
+const UNITS: &str =
+    "# Units: frequencies, breaks and crossovers in rad/s; tilt_rate_limit in deg/s,
+# tilt_acceleration_limit in deg/s²; gains and damping have none.
+";
+
 /// The part of a configuration file that [`WashoutSettingsBuilder::from_config`]
-/// reads; every other key is the chain's (checked by kinematics-gen).
-#[derive(Deserialize)]
-struct RawFile {
-    washout: Option<Spanned<RawWashout>>,
+/// reads and [`WashoutSettings::to_toml`] writes; every other key is the
+/// chain's (checked by kinematics-gen).
+#[derive(Deserialize, Serialize)]
+struct File {
+    washout: Option<Spanned<Table>>,
 }
 
-/// `[washout]`, in the units of a config (tilt limits in deg/s, deg/s²).
-#[derive(Deserialize)]
+/// `[washout]`, in the units of a config (tilt limits in deg/s, deg/s²),
+/// each key with its place in the file.
+#[derive(Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct RawWashout {
+struct Table {
     translational_gain: Option<Spanned<[f64; 3]>>,
     hp_frequency: Option<Spanned<[f64; 3]>>,
     hp_damping: Option<Spanned<f64>>,
@@ -261,6 +239,55 @@ struct RawWashout {
     yaw_frequency: Option<Spanned<f64>>,
     yaw_crossover: Option<Spanned<f64>>,
     tracking_frequency: Option<Spanned<f64>>,
+}
+
+/// Every key of [`Table`] with its conversions from the table's units to
+/// the settings' and back: `$apply!(key, into_settings, into_table)`.
+macro_rules! each_key {
+    ($apply:ident) => {
+        $apply!(translational_gain, same, same);
+        $apply!(hp_frequency, same, same);
+        $apply!(hp_damping, same, same);
+        $apply!(hp_break, same, same);
+        $apply!(rail_gain, same, same);
+        $apply!(rail_frequency, same, same);
+        $apply!(rail_break, same, same);
+        $apply!(rail_crossover, same, same);
+        $apply!(tilt_gain, same, same);
+        $apply!(tilt_frequency, same, same);
+        $apply!(tilt_rate_limit, f64::to_radians, f64::to_degrees);
+        $apply!(tilt_acceleration_limit, f64::to_radians, f64::to_degrees);
+        $apply!(rotation_gain, same, same);
+        $apply!(rate_frequency, same, same);
+        $apply!(yaw_frequency, same, same);
+        $apply!(yaw_crossover, same, same);
+        $apply!(tracking_frequency, same, same);
+    };
+}
+use each_key;
+
+/// A value in the same units.
+fn same<T>(value: T) -> T {
+    value
+}
+
+/// Values as [`WashoutSettings::to_toml`] writes them: twelve decimals,
+/// exact enough to reproduce a run, short enough to read (and `3` °/s
+/// stays 3 after the degree conversion).
+trait Rounded {
+    fn rounded(self) -> Self;
+}
+
+impl Rounded for f64 {
+    fn rounded(self) -> Self {
+        format!("{self:.12}").parse().unwrap_or(self)
+    }
+}
+
+impl<const N: usize> Rounded for [f64; N] {
+    fn rounded(self) -> Self {
+        self.map(f64::rounded)
+    }
 }
 
 impl WashoutSettingsBuilder {
@@ -391,8 +418,7 @@ impl WashoutSettingsBuilder {
     /// assert_eq!((err.line, err.field.as_str()), (3, "washout.hp_break"));
     /// ```
     pub fn from_config(text: &str, file: &Path) -> Result<Self, ConfigError> {
-        let raw: RawFile =
-            toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
+        let raw: File = toml::from_str(text).map_err(|e| ConfigError::from_toml(file, text, &e))?;
         let Some(table) = raw.washout else {
             return Ok(Self::default());
         };
@@ -400,33 +426,14 @@ impl WashoutSettingsBuilder {
         let mut b = Self::default();
         let mut spans: Vec<(&'static str, std::ops::Range<usize>)> = Vec::new();
         macro_rules! take {
-            ($key:ident, $convert:expr) => {
+            ($key:ident, $into_settings:expr, $into_table:expr) => {
                 if let Some(v) = &w.$key {
-                    b.inner.$key = $convert(*v.get_ref());
+                    b.inner.$key = $into_settings(*v.get_ref());
                     spans.push((stringify!($key), v.span()));
                 }
             };
         }
-        let same = |v| v;
-        let same3 = |v: [f64; 3]| v;
-        let same2 = |v: [f64; 2]| v;
-        take!(translational_gain, same3);
-        take!(hp_frequency, same3);
-        take!(hp_damping, same);
-        take!(hp_break, same);
-        take!(rail_gain, same2);
-        take!(rail_frequency, same2);
-        take!(rail_break, same);
-        take!(rail_crossover, same);
-        take!(tilt_gain, same);
-        take!(tilt_frequency, same);
-        take!(tilt_rate_limit, f64::to_radians);
-        take!(tilt_acceleration_limit, f64::to_radians);
-        take!(rotation_gain, same);
-        take!(rate_frequency, same);
-        take!(yaw_frequency, same);
-        take!(yaw_crossover, same);
-        take!(tracking_frequency, same);
+        each_key!(take);
         if let Err(Error::InvalidSetting { field, reason, .. }) = b.clone().build() {
             // `translational_gain[1]` is at the key `translational_gain`.
             let key = field.split('[').next().unwrap_or(field);
