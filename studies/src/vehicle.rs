@@ -37,6 +37,7 @@
 
 use crate::reference::{check_dt, sample_count, Reference, ReferenceError};
 use mpc::GRAVITY;
+use nalgebra::Vector3;
 
 /// What a car is asked to drive: a speed profile in time and a path in
 /// arclength, the path starting at the origin heading along +x.
@@ -358,8 +359,9 @@ fn head_motion(x: &State, rates: &Rates) -> [f64; 6] {
     let u = cos_theta * a_x - sin_theta * GRAVITY;
     let w = sin_theta * a_x + cos_theta * GRAVITY;
     let f_cg = [u, cos_phi * a_y + sin_phi * w, -sin_phi * a_y + cos_phi * w];
-    let tangential = cross(&omega_dot, &HEAD_OFFSET);
-    let centripetal = cross(&omega, &cross(&omega, &HEAD_OFFSET));
+    let (omega, head) = (Vector3::from(omega), Vector3::from(HEAD_OFFSET));
+    let tangential = Vector3::from(omega_dot).cross(&head);
+    let centripetal = omega.cross(&omega.cross(&head));
     [
         f_cg[0] + tangential[0] + centripetal[0],
         f_cg[1] + tangential[1] + centripetal[1],
@@ -367,14 +369,6 @@ fn head_motion(x: &State, rates: &Rates) -> [f64; 6] {
         omega[0],
         omega[1],
         omega[2],
-    ]
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
     ]
 }
 
@@ -449,7 +443,8 @@ mod tests {
         let omega = [-st * r, sp * ct * r, cp * ct * r];
         let u = ct * a_x - st * GRAVITY;
         let w = st * a_x + ct * GRAVITY;
-        let lever = cross(&omega, &cross(&omega, &HEAD_OFFSET));
+        let (omega_v, head) = (Vector3::from(omega), Vector3::from(HEAD_OFFSET));
+        let lever = omega_v.cross(&omega_v.cross(&head));
         let expected = [
             u + lever[0],
             cp * a_y + sp * w + lever[1],

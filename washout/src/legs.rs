@@ -18,6 +18,9 @@
 //! ```
 
 use cuegen_runtime::{HexapodJoints, HexapodLimits, LegLimits, LegOutputs, Legs};
+use nalgebra::{Rotation3, Vector3};
+
+use crate::rotation::cross;
 
 /// A hexapod's legs in closed form (see the module docs), with the limits
 /// and Jacobian pattern of the chain's own leg evaluation.
@@ -66,14 +69,9 @@ impl HexapodLegs {
     /// Leg outputs and `∂l/∂pose` (rows: legs) at the hexapod's pose,
     /// rates and accelerations.
     fn evaluate(&self, p: &[f64; 6], v: &[f64; 6], a: &[f64; 6]) -> (LegOutputs, [[f64; 6]; 6]) {
-        let (sf, cf) = p[3].sin_cos();
+        let r = Rotation3::from_euler_angles(p[3], p[4], p[5]);
         let (st, ct) = p[4].sin_cos();
         let (sp, cp) = p[5].sin_cos();
-        let r = [
-            [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-            [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-            [-st, ct * sf, ct * cf],
-        ];
         let ez = [0.0, 0.0, 1.0];
         let a_theta = [-sp, cp, 0.0];
         let a_phi = [cp * ct, sp * ct, -st];
@@ -96,8 +94,7 @@ impl HexapodLegs {
         let mut jac = [[0.0; 6]; 6];
         for (i, row) in jac.iter_mut().enumerate() {
             let q = self.platform[i];
-            let u: [f64; 3] =
-                std::array::from_fn(|k| r[k][0] * q[0] + r[k][1] * q[1] + r[k][2] * q[2]);
+            let u: [f64; 3] = (r * Vector3::from(q)).into();
             let d: [f64; 3] = std::array::from_fn(|k| t[k] + u[k] - self.base[i][k]);
             let (wu, wdu) = (cross(&omega, &u), cross(&omega_dot, &u));
             let wwu = cross(&omega, &wu);
@@ -160,14 +157,6 @@ impl Legs for HexapodLegs {
 
 fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

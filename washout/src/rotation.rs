@@ -3,35 +3,24 @@
 //! rates for given platform rates.
 
 use cuegen_runtime::Layout;
+use nalgebra::{Rotation3, Vector3};
 
-/// `R_IB` of the rails, yaw-drive and hexapod (a held DoF is at neutral).
-pub(crate) fn attitude(psi_d: f64, phi: f64, theta: f64, psi: f64, lay: Layout) -> [[f64; 3]; 3] {
-    let rz = |a: f64| {
-        let (s, c) = a.sin_cos();
-        [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-    };
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let ry = [[ct, 0.0, st], [0.0, 1.0, 0.0], [-st, 0.0, ct]];
-    let rx = [[1.0, 0.0, 0.0], [0.0, cf, -sf], [0.0, sf, cf]];
-    let hexapod = mul(&mul(&rz(psi), &ry), &rx);
+/// `R_IB` of the rails, yaw-drive and hexapod (a held DoF is at neutral):
+/// the hexapod's `Rz(ψ) Ry(θ) Rx(φ)` after the yaw-drive's `Rz(ψ_d)`, or
+/// before it when the drive sits above the hexapod.
+pub(crate) fn attitude(psi_d: f64, phi: f64, theta: f64, psi: f64, lay: Layout) -> Rotation3<f64> {
+    let hexapod = Rotation3::from_euler_angles(phi, theta, psi);
+    let drive = Rotation3::from_axis_angle(&Vector3::z_axis(), psi_d);
     if lay.yaw_drive_above_hexapod {
-        mul(&hexapod, &rz(psi_d))
+        hexapod * drive
     } else {
-        mul(&rz(psi_d), &hexapod)
+        drive * hexapod
     }
 }
 
-fn mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
+/// `a × b`.
 pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    Vector3::from(*a).cross(&Vector3::from(*b)).into()
 }
 
 /// Body rates of the cabin for the hexapod's Euler rates `euler` at roll
@@ -58,9 +47,9 @@ pub(crate) fn body_rates(
         ]
     };
     if yaw_above {
-        let h = w(euler);
-        let (s, c) = psi_d.sin_cos();
-        [c * h[0] + s * h[1], -s * h[0] + c * h[1], h[2] + yaw_drive]
+        let drive = Rotation3::from_axis_angle(&Vector3::z_axis(), psi_d);
+        let h = drive.inverse_transform_vector(&Vector3::from(w(euler)));
+        [h[0], h[1], h[2] + yaw_drive]
     } else {
         w([euler[0], euler[1], euler[2] + yaw_drive])
     }
@@ -102,7 +91,7 @@ mod tests {
             let s: [[f64; 3]; 3] = std::array::from_fn(|i| {
                 std::array::from_fn(|j| {
                     (0..3)
-                        .map(|k| r[k][i] * (plus[k][j] - minus[k][j]) / (2.0 * h))
+                        .map(|k| r[(k, i)] * (plus[(k, j)] - minus[(k, j)]) / (2.0 * h))
                         .sum()
                 })
             });

@@ -6,6 +6,7 @@ use mpc::{
     integrate, Chain, Command, Envelope, Error, FallbackAction, FallbackReason, MotionCueing,
     State, Status, MAX_DOF,
 };
+use nalgebra::Vector3;
 
 use crate::filters::Biquad;
 use crate::legs::HexapodLegs;
@@ -225,9 +226,7 @@ impl Washout {
             g + k[2] * (r[2] - g) - lever[2],
         ];
         let r_ib = attitude(psi_d, phi, theta, psi, lay);
-        let turn = |v: [f64; 3]| -> [f64; 3] {
-            std::array::from_fn(|i| (0..3).map(|j| r_ib[i][j] * v[j]).sum::<f64>())
-        };
+        let turn = |v: [f64; 3]| -> [f64; 3] { (r_ib * Vector3::from(v)).into() };
         let mut demand = turn(f_in);
         demand[2] -= g;
         let a_hp: [f64; 3] = std::array::from_fn(|i| f.hp1[i].apply(f.hp2[i].apply(demand[i])));
