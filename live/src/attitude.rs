@@ -2,6 +2,8 @@
 //! cuegen's intrinsic z-y'-x'' Euler angles (docs/CONVENTIONS.md), their
 //! rotation, and the maps between Euler rates and body rates.
 
+use nalgebra::Vector3;
+
 /// `R_IB = Rz(ψ) Ry(θ) Rx(φ)`, rows.
 pub(crate) fn rotation(phi: f64, theta: f64, psi: f64) -> [[f64; 3]; 3] {
     let (sf, cf) = phi.sin_cos();
@@ -55,12 +57,9 @@ pub(crate) fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// `a × b`.
 pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    Vector3::from(*a).cross(&Vector3::from(*b)).into()
 }
 
 /// Gravity's specific force in the body frame at roll `phi` and pitch
