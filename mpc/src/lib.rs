@@ -4,11 +4,12 @@
 //! [`Mpc`] plans the accelerations of every DoF of a [`Chain`] so that the
 //! specific force and body rates at the driver's head (the CRP) follow a
 //! reference, within the workspace limits; the classical washout baseline
-//! (`cuegen-washout`) is a peer implementation. Both implement [`MotionCueing`]: one step takes the state and
-//! the window of reference rows ahead and gives a [`Command`] with its
-//! [`Status`]. [`Pipelined`] runs the MPC a tick ahead in a worker thread,
-//! [`Previewed`] predicts the reference ahead of the present, [`Park`]
-//! brings the platform to neutral. The closed loop, the scenarios and the
+//! (`cuegen-washout`) is a peer implementation. Both implement
+//! [`MotionCueing`]: one step takes the state and the window of reference
+//! rows ahead and gives a [`Command`] with its [`Status`]. [`Pipelined`]
+//! runs the MPC a tick ahead in a worker thread, [`Previewed`] predicts
+//! the reference ahead of the present, [`Park`] brings the platform to
+//! neutral. The closed loop, the scenarios and the
 //! metrics that judge a run are the studies' (`cuegen-studies`); the preset
 //! chains' generated code is `cuegen-presets`.
 //!
