@@ -6,7 +6,8 @@ use std::time::Duration;
 use strum::{Display, EnumString, IntoStaticStr, VariantArray, VariantNames};
 
 use kinematics_gen::Variant;
-use mpc::{Command, Mode, MotionCueing, Mpc, Pipelined, Settings, State, StepTimes, Washout};
+use mpc::{Command, Mode, MotionCueing, Mpc, Pipelined, Settings, State, StepTimes};
+use washout::Washout;
 
 use crate::chain_source::{LoadedChain, ResolvedChain};
 use crate::error::Error;
@@ -141,7 +142,9 @@ impl Controller {
                     _ => chain.washout(),
                 };
                 let w = tuning.clone().dt(dt).build()?;
-                Controller::Washout(Box::new(Washout::new(chain.definition(), w)?))
+                let layout = chain.layout()?;
+                let plant = chain.chain(Variant::Exact)?;
+                Controller::Washout(Box::new(Washout::new(&plant, &layout, w)?))
             }
         })
     }

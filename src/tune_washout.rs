@@ -4,8 +4,8 @@
 //! per-scenario oracle tuning).
 
 use kinematics_gen::Variant;
-use mpc::WashoutSettingsBuilder;
 use studies::{Reference, Tuning, TuningSettings};
+use washout::WashoutSettingsBuilder;
 
 use crate::chain_source::ResolvedChain;
 use crate::cue::ReferenceSource;
@@ -36,8 +36,8 @@ pub fn tune(
     let samples: Vec<&[[f64; 6]]> = references.iter().map(Reference::samples).collect();
     let plant = chain.chain(Variant::Exact)?;
     Ok(studies::tune_washout(
-        chain.definition(),
         &plant,
+        &chain.layout()?,
         &samples,
         &start,
         budget,

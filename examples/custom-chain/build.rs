@@ -1,6 +1,6 @@
 //! Generates two chains into OUT_DIR/chains.rs: one from a TOML file, one
 //! built in code.
-use kinematics_gen::{Chain, DofLimits, Stage, Variant};
+use kinematics_gen::{ChainDef, DofLimits, Stage, Variant};
 
 fn main() -> Result<(), kinematics_gen::Error> {
     kinematics_gen::Builder::new()
@@ -13,8 +13,8 @@ fn main() -> Result<(), kinematics_gen::Error> {
 
 /// A serial "robot arm" simulator: a 1 m riser, then two revolute joints
 /// about non-coordinate axes carrying the cabin.
-fn robot_arm() -> Result<Chain, kinematics_gen::Error> {
-    Ok(Chain::builder("arm-sim")
+fn robot_arm() -> Result<ChainDef, kinematics_gen::Error> {
+    Ok(ChainDef::builder("arm-sim")
         .stage(Stage::Offset {
             translation: [0.0, 0.0, 1.0],
             rotation: [0.0, 0.0, 0.0],

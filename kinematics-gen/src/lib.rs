@@ -28,6 +28,7 @@ mod error;
 mod functions;
 #[cfg(feature = "emit")]
 mod generate;
+mod layout;
 mod legs;
 mod preset;
 mod runtime_chain;
@@ -44,15 +45,10 @@ pub use derive::{derive, derive_legs, Kinematics, LegKinematics, Symbols, Vec3};
 pub use error::{ChainError, ConfigError, Error};
 #[cfg(feature = "emit")]
 pub use generate::generate_source;
+pub use layout::UnsupportedLayout;
 pub use legs::{DofReach, HexapodGeometry, LegBound, LegStop, Reach};
 pub use preset::{Preset, UnknownPreset};
 pub use runtime_chain::RuntimeChain;
 pub use stage::{Axis, DofKind, Stage, X, Y, Z};
 pub use tape_chain::TapeChain;
 pub use variant::{UnknownVariant, Variant};
-
-/// The old name of [`ChainDef`], kept only while the washout's files (in
-/// their own crate's work, issue #23) still import it as
-/// `Chain as ChainDef`; new code names [`ChainDef`].
-#[doc(hidden)]
-pub type Chain = ChainDef;

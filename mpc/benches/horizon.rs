@@ -7,8 +7,9 @@
 mod common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod};
-use mpc::{Blocking, MotionCueing, Mpc, Settings, State, Washout, WashoutSettings};
+use mpc::{Blocking, MotionCueing, Mpc, Settings, State};
 use studies::{simulate, Metrics};
+use washout::{Washout, WashoutSettings};
 
 fn run(cueing: &mut dyn MotionCueing, dt: f64, f: &dyn Fn(f64) -> [f64; 6]) -> Metrics {
     let refs = reference((20.0 / dt).round() as usize, dt, f);
@@ -43,7 +44,14 @@ fn main() {
             b.solver_iterations_mean
         );
     }
-    let washout = || Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let washout = || {
+        Washout::new(
+            &Hexapod::crp(),
+            &common::layout(),
+            WashoutSettings::default(),
+        )
+        .unwrap()
+    };
     let (a, b) = (
         run(&mut washout(), 0.05, &step),
         run(&mut washout(), 0.05, &sine),

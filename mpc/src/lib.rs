@@ -3,12 +3,13 @@
 //!
 //! [`Mpc`] plans the accelerations of every DoF of a [`Chain`] so that the
 //! specific force and body rates at the driver's head (the CRP) follow a
-//! reference, within the workspace limits; [`Washout`] is the classical
-//! baseline. Both implement [`MotionCueing`]: one step takes the state and
-//! the window of reference rows ahead and gives a [`Command`] with its
-//! [`Status`]. [`Pipelined`] runs the MPC a tick ahead in a worker thread,
-//! [`Previewed`] predicts the reference ahead of the present, [`Park`]
-//! brings the platform to neutral. The closed loop, the scenarios and the
+//! reference, within the workspace limits; the classical washout baseline
+//! (`cuegen-washout`) is a peer implementation. Both implement
+//! [`MotionCueing`]: one step takes the state and the window of reference
+//! rows ahead and gives a [`Command`] with its [`Status`]. [`Pipelined`]
+//! runs the MPC a tick ahead in a worker thread, [`Previewed`] predicts
+//! the reference ahead of the present, [`Park`] brings the platform to
+//! neutral. The closed loop, the scenarios and the
 //! metrics that judge a run are the studies' (`cuegen-studies`); the preset
 //! chains' generated code is `cuegen-presets`.
 //!
@@ -150,7 +151,6 @@ mod pipelined;
 mod plan;
 mod preview;
 mod problem;
-mod runtime_chain;
 mod safety;
 mod settings;
 mod stage_problem;
@@ -158,8 +158,6 @@ mod state;
 mod terminal;
 mod timing;
 mod vestibular;
-mod washout;
-mod washout_legs;
 mod weight_name;
 mod weights;
 
@@ -178,10 +176,7 @@ pub use pipelined::Pipelined;
 pub use plan::{Plan, Sample};
 pub use preview::{Preview, Previewed};
 pub use qp::QpFailure;
-/// `kinematics_gen::RuntimeChain`, under its old path until the custom-chain
-/// example's test follows the washout's move (issue #23).
-#[doc(hidden)]
-pub use runtime_chain::RuntimeChain;
+pub use safety::{Envelope, QpBounds};
 pub use settings::{CueObjective, Mode, Settings, SettingsBuilder, Solver};
 pub use state::{State, MAX_DOF};
 pub use timing::{
@@ -189,6 +184,5 @@ pub use timing::{
     REALTIME_DEADLINE_FRACTION,
 };
 pub use vestibular::{Canal, Otolith, Vestibular};
-pub use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
 pub use weight_name::{UnknownWeight, Weight};
 pub use weights::Weights;

@@ -46,12 +46,14 @@
 
 mod chain;
 mod config_error;
+mod layout;
 mod legs;
 mod limits;
 mod outputs;
 
 pub use chain::{state_arrays, Chain};
 pub use config_error::ConfigError;
+pub use layout::{HexapodJoints, Layout};
 pub use legs::{HexapodLimits, LegLimits, LegOutputs, Legs};
 pub use limits::Limits;
 pub use outputs::Outputs;

@@ -10,8 +10,9 @@
 use crate::common;
 
 use common::{lateral_sine, longitudinal_step, reference, Hexapod, G};
-use mpc::{Mode, Mpc, Settings, State, Washout, WashoutSettings};
+use mpc::{Mode, Mpc, Settings, State};
 use studies::{simulate, Simulation};
+use washout::{Washout, WashoutSettings};
 
 const DT: f64 = 0.05;
 const STEPS: usize = 240;
@@ -24,7 +25,7 @@ fn run_mpc(mode: Mode, refs: &[[f64; 6]]) -> Simulation {
 
 fn run_washout(refs: &[[f64; 6]]) -> Simulation {
     let chain = Hexapod::crp();
-    let mut washout = Washout::new(&common::definition(), WashoutSettings::default()).unwrap();
+    let mut washout = Washout::new(&chain, &common::layout(), WashoutSettings::default()).unwrap();
     simulate(&chain, &mut washout, refs, &State::neutral(6).unwrap())
 }
 

@@ -3,10 +3,11 @@
 //! centripetal term of the turning yaw table appears at the CRP.
 
 use custom_chain_example::rail_hexapod::exact as rail;
+use kinematics_gen::RuntimeChain;
 use kinematics_gen::{TapeChain, Variant};
-use mpc::{Chain, RuntimeChain};
+use mpc::Chain;
 
-fn rail_hexapod() -> kinematics_gen::Chain {
+fn rail_hexapod() -> kinematics_gen::ChainDef {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/rail-hexapod.toml");
     kinematics_gen::load_config(std::path::Path::new(path)).unwrap()
 }
@@ -53,4 +54,14 @@ fn generated_chain_matches_the_runtime_chain() {
             taped.outputs(&Q, &QD, &QDD)
         );
     }
+}
+
+/// The DoF roles stated in code for the washout are those the
+/// definition's stages give.
+#[test]
+fn stated_layout_is_the_definitions() {
+    assert_eq!(
+        custom_chain_example::layout(),
+        rail_hexapod().layout().unwrap()
+    );
 }
