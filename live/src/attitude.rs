@@ -1,6 +1,8 @@
 //! Attitude kinematics shared by the decoders of other simulators' packets:
 //! cuegen's intrinsic z-y'-x'' Euler angles (docs/CONVENTIONS.md), their
-//! rotation, and the maps between Euler rates and body rates.
+//! rotation, the derivative of the body rates and gravity in the body
+//! frame (the maps between Euler rates and body rates are the runtime's,
+//! `cuegen_runtime::{body_rates, euler_rates}`).
 
 use nalgebra::Vector3;
 
@@ -14,27 +16,6 @@ pub(crate) fn rotation(phi: f64, theta: f64, psi: f64) -> [[f64; 3]; 3] {
         [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
         [-st, ct * sf, ct * cf],
     ]
-}
-
-/// Body rates of the Euler rates `[φ̇, θ̇, ψ̇]`.
-pub(crate) fn body_rates(phi: f64, theta: f64, rates: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let [dphi, dtheta, dpsi] = rates;
-    [
-        dphi - dpsi * st,
-        dtheta * cf + dpsi * sf * ct,
-        -dtheta * sf + dpsi * cf * ct,
-    ]
-}
-
-/// Euler rates of the body rates `ω` (the inverse of [`body_rates`], away
-/// from θ = ±90°).
-pub(crate) fn euler_rates(phi: f64, theta: f64, omega: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let dpsi = (omega[1] * sf + omega[2] * cf) / ct;
-    [omega[0] + dpsi * st, omega[1] * cf - omega[2] * sf, dpsi]
 }
 
 /// `d/dt ω` for Euler rates `e` and accelerations `ė`.
@@ -74,6 +55,7 @@ pub(crate) fn gravity_in_body(phi: f64, theta: f64, g: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cuegen_runtime::body_rates;
 
     fn close(a: &[f64], b: &[f64], tol: f64) {
         for (x, y) in a.iter().zip(b) {

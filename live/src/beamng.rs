@@ -24,7 +24,9 @@
 //! vector, or the packet is rejected ([`PacketError::Inconsistent`]): a
 //! sender with another convention is refused, never cued wrongly.
 
-use crate::attitude::{body_rate_derivative, body_rates, cross, dot, euler_rates, rotation};
+use cuegen_runtime::{body_rates, euler_rates};
+
+use crate::attitude::{body_rate_derivative, cross, dot, rotation};
 use crate::error::PacketError;
 use crate::packet::{check_finite, Sample};
 

@@ -31,7 +31,9 @@
 //! plus `ω × (ω × r)` for a head `r` from the car's reference point (the
 //! packet has no angular acceleration, so `ω̇ × r` is left out).
 
-use crate::attitude::{cross, dot, euler_rates, gravity_in_body, rotation};
+use cuegen_runtime::euler_rates;
+
+use crate::attitude::{cross, dot, gravity_in_body, rotation};
 use crate::error::PacketError;
 use crate::packet::{check_finite, Sample};
 

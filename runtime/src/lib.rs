@@ -46,6 +46,7 @@
 
 mod chain;
 mod config_error;
+mod euler;
 mod layout;
 mod legs;
 mod limits;
@@ -53,6 +54,7 @@ mod outputs;
 
 pub use chain::{state_arrays, Chain};
 pub use config_error::ConfigError;
+pub use euler::{body_rates, euler_rates};
 pub use layout::{HexapodJoints, Layout};
 pub use legs::{HexapodLimits, LegLimits, LegOutputs, Legs};
 pub use limits::Limits;

@@ -37,15 +37,7 @@ pub(crate) fn body_rates(
     yaw_drive: f64,
     yaw_above: bool,
 ) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let w = |d: [f64; 3]| {
-        [
-            d[0] - st * d[2],
-            cf * d[1] + sf * ct * d[2],
-            -sf * d[1] + cf * ct * d[2],
-        ]
-    };
+    let w = |d: [f64; 3]| cuegen_runtime::body_rates(phi, theta, d);
     if yaw_above {
         let drive = Rotation3::from_axis_angle(&Vector3::z_axis(), psi_d);
         let h = drive.inverse_transform_vector(&Vector3::from(w(euler)));
@@ -53,15 +45,6 @@ pub(crate) fn body_rates(
     } else {
         w([euler[0], euler[1], euler[2] + yaw_drive])
     }
-}
-
-/// Euler rates `[φ̇, θ̇, ψ̇]` of the hexapod for platform rates `w`: the
-/// inverse of `ω = [φ̇ − sθ ψ̇, cφ θ̇ + sφ cθ ψ̇, −sφ θ̇ + cφ cθ ψ̇]`.
-pub(crate) fn euler_rates(phi: f64, theta: f64, w: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let psi_rate = (sf * w[1] + cf * w[2]) / ct;
-    [w[0] + st * psi_rate, cf * w[1] - sf * w[2], psi_rate]
 }
 
 #[cfg(test)]
@@ -105,24 +88,6 @@ mod tests {
                     "{yaw_above} {c}: {got:?} {want:?}"
                 );
             }
-        }
-    }
-
-    /// `euler_rates` inverts the corrected eq. (4).
-    #[test]
-    fn euler_rates_invert_the_body_rates() {
-        let (phi, theta) = (0.3, -0.2);
-        let d = [0.1, -0.4, 0.25];
-        let (sf, cf) = f64::sin_cos(phi);
-        let (st, ct) = f64::sin_cos(theta);
-        let w = [
-            d[0] - st * d[2],
-            cf * d[1] + sf * ct * d[2],
-            -sf * d[1] + cf * ct * d[2],
-        ];
-        let back = euler_rates(phi, theta, w);
-        for c in 0..3 {
-            assert!((back[c] - d[c]).abs() < 1e-15);
         }
     }
 }

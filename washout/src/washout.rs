@@ -11,7 +11,9 @@ use nalgebra::Vector3;
 use crate::filters::Biquad;
 use crate::legs::HexapodLegs;
 use crate::roles::{roles, Role};
-use crate::rotation::{attitude, body_rates, cross, euler_rates};
+use cuegen_runtime::euler_rates;
+
+use crate::rotation::{attitude, body_rates, cross};
 use crate::settings::WashoutSettings;
 use crate::tilt::Tilt;
 
