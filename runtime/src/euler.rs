@@ -36,34 +36,22 @@ pub fn euler_rates(phi: f64, theta: f64, omega: [f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
 
-    /// `body_rates` is `S(ω) = Rᵀ Ṙ` of `R = Rz(ψ) Ry(θ) Rx(φ)`, by
+    /// `body_rates` is `S(ω) = Rᵀ Ṙ` of `R = Rz(ψ) Ry(θ) Rx(φ)` (nalgebra's), by
     /// central differences along the rates (error O(h²)), and
     /// `euler_rates` inverts it.
     #[test]
     fn body_rates_are_those_of_the_rotation_and_invert() {
-        let rotation = |phi: f64, theta: f64, psi: f64| -> [[f64; 3]; 3] {
-            let (sf, cf) = phi.sin_cos();
-            let (st, ct) = theta.sin_cos();
-            let (sp, cp) = psi.sin_cos();
-            [
-                [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-                [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-                [-st, ct * sf, ct * cf],
-            ]
-        };
         let (angles, rates) = ([0.3, -0.2, 0.7], [0.4, -0.5, 0.6]);
+        // nalgebra's roll-pitch-yaw angles are `Rz(ψ) Ry(θ) Rx(φ)`.
         let at = |t: f64| {
-            rotation(
-                angles[0] + rates[0] * t,
-                angles[1] + rates[1] * t,
-                angles[2] + rates[2] * t,
-            )
+            let a: [f64; 3] = std::array::from_fn(|i| angles[i] + rates[i] * t);
+            nalgebra::Rotation3::from_euler_angles(a[0], a[1], a[2])
         };
         let h = 1e-5;
         let (r, plus, minus) = (at(0.0), at(h), at(-h));
         let s = |i: usize, j: usize| -> f64 {
             (0..3)
-                .map(|k| r[k][i] * (plus[k][j] - minus[k][j]) / (2.0 * h))
+                .map(|k| r[(k, i)] * (plus[(k, j)] - minus[(k, j)]) / (2.0 * h))
                 .sum()
         };
         let want = [s(2, 1), s(0, 2), s(1, 0)];
