@@ -1,21 +1,21 @@
 //! The time grid of the QP: the horizon's `N` steps of `dt` grouped into
-//! intervals (move blocking), each an exact double-integrator step of its
+//! stages (move blocking), each an exact double-integrator step of its
 //! own length with one input held over it.
 
 use crate::error::Error;
 
-/// How the `N` steps of the horizon are grouped into QP intervals.
+/// How the `N` steps of the horizon are grouped into QP stages.
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Blocking {
-    /// One interval per step: `N` intervals of `dt`.
+    /// One stage per step: `N` stages of `dt`.
     Uniform,
-    /// `r` intervals of 1 step, then `r` of 2, `r` of 4 and so on, the last
+    /// `r` stages of 1 step, then `r` of 2, `r` of 4 and so on, the last
     /// one cut to end at `N`: fine where the plan is applied, coarse in the
     /// far preview. With `r = 2` (the default) `N = 20, 40, 80` take 7, 9
-    /// and 11 intervals; with `r = 4`, 10, 14 and 18.
+    /// and 11 stages; with `r = 4`, 10, 14 and 18.
     Growing(usize),
-    /// Interval lengths in steps, each `≥ 1`, summing to `N`.
+    /// Stage lengths in steps, each `≥ 1`, summing to `N`.
     Custom(Vec<usize>),
 }
 
@@ -26,7 +26,7 @@ impl Default for Blocking {
 }
 
 impl Blocking {
-    /// Interval lengths in steps for a horizon of `horizon` steps.
+    /// Stage lengths in steps for a horizon of `horizon` steps.
     pub fn blocks(&self, horizon: usize) -> Result<Vec<usize>, Error> {
         let blocks = match self {
             Blocking::Uniform => vec![1; horizon],
@@ -135,8 +135,8 @@ pub(crate) struct TimeGrid {
     dt: f64,
     /// `start[k]`: step of node `k`, `k ∈ 0..=M`; `start[M] = N`.
     start: Vec<usize>,
-    /// `shift_source[k]`: the interval that holds step `start[k] + 1`
-    /// (the last interval beyond the end).
+    /// `shift_source[k]`: the stage that holds step `start[k] + 1`
+    /// (the last stage beyond the end).
     shift_source: Vec<usize>,
 }
 
@@ -162,8 +162,8 @@ impl TimeGrid {
         }
     }
 
-    /// Number of intervals `M`.
-    pub fn intervals(&self) -> usize {
+    /// Number of stages `M`.
+    pub fn stages(&self) -> usize {
         self.start.len() - 1
     }
 
@@ -172,12 +172,12 @@ impl TimeGrid {
         self.start[k]
     }
 
-    /// Length of interval `k` in steps.
+    /// Length of stage `k` in steps.
     pub fn steps(&self, k: usize) -> usize {
         self.start[k + 1] - self.start[k]
     }
 
-    /// Length of interval `k` in s, the weight of its stage cost.
+    /// Length of stage `k` in s, the weight of its cost.
     pub fn duration(&self, k: usize) -> f64 {
         self.steps(k) as f64 * self.dt
     }
@@ -193,8 +193,8 @@ impl TimeGrid {
         }
     }
 
-    /// Time between the middles of intervals `k − 1` and `k` in s (for
-    /// `k = 0`, between the last applied step of `dt` and interval 0): the
+    /// Time between the middles of stages `k − 1` and `k` in s (for
+    /// `k = 0`, between the last applied step of `dt` and stage 0): the
     /// spacing of the jerk `(u_k − u_{k−1}) / spacing`.
     pub fn input_spacing(&self, k: usize) -> f64 {
         let before = if k == 0 {
@@ -205,7 +205,7 @@ impl TimeGrid {
         0.5 * (before + self.duration(k))
     }
 
-    /// The interval whose input is applied at node `k` after a shift by one
+    /// The stage whose input is applied at node `k` after a shift by one
     /// step; `≥ k`, so the shift can run in place in increasing `k`.
     pub fn shift_source(&self, k: usize) -> usize {
         self.shift_source[k]
@@ -254,7 +254,7 @@ mod tests {
         }
     }
 
-    /// The shift source of node `k` is the interval containing step
+    /// The shift source of node `k` is the stage containing step
     /// `start[k] + 1`, checked against a direct search over steps.
     #[test]
     fn shift_source_holds_the_next_step() {
@@ -264,13 +264,13 @@ mod tests {
         for (j, &b) in blocks.iter().enumerate() {
             owner.extend(std::iter::repeat_n(j, b));
         }
-        for k in 0..grid.intervals() {
+        for k in 0..grid.stages() {
             let step = grid.step_of(k) + 1;
             let expected = owner.get(step).copied().unwrap_or(blocks.len() - 1);
             assert_eq!(grid.shift_source(k), expected, "node {k}");
             assert!(grid.shift_source(k) >= k);
         }
-        assert_eq!(grid.step_of(grid.intervals()), 11);
+        assert_eq!(grid.step_of(grid.stages()), 11);
         assert!((grid.duration(4) - 0.2).abs() < 1e-15);
     }
 }

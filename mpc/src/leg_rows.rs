@@ -146,7 +146,7 @@ pub(crate) trait Variables {
 /// The leg rows of a QP: their place in `A` and `b`, updated in place.
 pub(crate) struct LegRows {
     bounds: LegBounds,
-    horizon: usize,
+    stages: usize,
     lin: LegLinearisation,
     /// First of the `STAGE_ROWS` nonnegative rows of every stage.
     first_row: usize,
@@ -200,19 +200,19 @@ impl LegLinearisation {
         }
     }
 
-    /// The legs at `node` of `traj` (inputs of `0..horizon`, zero at the
+    /// The legs at `node` of `traj` (inputs of `0..stages`, zero at the
     /// last node).
     pub fn node(
         &mut self,
         legs: &dyn Legs,
         traj: &Trajectory,
         node: usize,
-        horizon: usize,
+        stages: usize,
     ) -> LegNode {
         let (q, qd) = (traj.q(node), traj.qd(node));
         let n = q.len();
         let zeros = [0.0; MAX_DOF];
-        let u = if node < horizon {
+        let u = if node < stages {
             traj.qdd(node)
         } else {
             &zeros[..n]
@@ -279,7 +279,7 @@ impl LegRows {
     pub fn push_rows(
         legs: &dyn Legs,
         dt: f64,
-        horizon: usize,
+        stages: usize,
         vars: &dyn Variables,
         a: &mut Triplets,
         b: &mut Vec<f64>,
@@ -290,8 +290,8 @@ impl LegRows {
         let nnz = jac_rows.len();
         let (sl, sv, sa) = bounds.scale;
         let first_row = b.len();
-        let mut stage_pos = vec![[0; 8]; horizon * nnz];
-        for k in 0..horizon {
+        let mut stage_pos = vec![[0; 8]; stages * nnz];
+        for k in 0..stages {
             let row = first_row + k * STAGE_ROWS;
             let eta = vars.eta(k + 1);
             for (block, scale) in [(0, sl), (1, sv), (2, sa)] {
@@ -324,7 +324,7 @@ impl LegRows {
         }
         LegRows {
             bounds,
-            horizon,
+            stages,
             lin,
             first_row,
             cone_row: 0,
@@ -336,7 +336,7 @@ impl LegRows {
     /// Appends the terminal cones (`CONES` cones of dimension 3) to `a`,
     /// `b`, with `J = 0`.
     pub fn push_cones(&mut self, vars: &dyn Variables, a: &mut Triplets, b: &mut Vec<f64>) {
-        let m = self.horizon;
+        let m = self.stages;
         self.cone_row = b.len();
         let eta = vars.eta(m);
         let sl = self.bounds.scale.0;
@@ -382,8 +382,8 @@ impl LegRows {
             self.bounds.acceleration,
             self.bounds.brake,
         );
-        for node in 0..=self.horizon {
-            let LegNode { out, jq, ju, kq } = self.lin.node(legs, traj, node, self.horizon);
+        for node in 0..=self.stages {
+            let LegNode { out, jq, ju, kq } = self.lin.node(legs, traj, node, self.stages);
             let (jac, k_jac) = (&self.lin.jac, &self.lin.k_jac);
             if node > 0 {
                 // Length and velocity rows of stage `node − 1`.
@@ -404,7 +404,7 @@ impl LegRows {
                     }
                 }
             }
-            if node < self.horizon {
+            if node < self.stages {
                 // Acceleration rows of stage `node`.
                 let row = self.first_row + node * STAGE_ROWS + 4 * LEGS;
                 for j in 0..LEGS {
@@ -479,21 +479,21 @@ pub(crate) fn penalty(
     legs: &dyn Legs,
     bounds: &LegBounds,
     traj: &Trajectory,
-    horizon: usize,
+    stages: usize,
 ) -> f64 {
     let mut jac = [0.0; LEGS * MAX_DOF];
     let jac = &mut jac[..legs.leg_jacobian_rows().len()];
     let (mut stage, mut node) = (LegOutputs::default(), LegOutputs::default());
     legs.eval_legs(traj.q(0), traj.qd(0), traj.qdd(0), &mut stage, jac);
     let mut cost = 0.0;
-    for k in 1..=horizon {
-        let u = if k < horizon {
+    for k in 1..=stages {
+        let u = if k < stages {
             traj.qdd(k)
         } else {
             traj.qdd(k - 1)
         };
         legs.eval_legs(traj.q(k), traj.qd(k), u, &mut node, jac);
-        cost += STATE_SLACK_PENALTY * bounds.slack(&node, &stage, k == horizon);
+        cost += STATE_SLACK_PENALTY * bounds.slack(&node, &stage, k == stages);
         stage = node;
     }
     cost

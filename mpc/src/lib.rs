@@ -17,9 +17,9 @@
 //!
 //! Per DoF a double integrator `x = [q, qd]`, `u = qdd`, discretised
 //! exactly (zero-order hold). The horizon of `N` steps of `dt` is grouped
-//! into intervals of one or more steps ([`Blocking`], move blocking on a
-//! non-uniform grid): by default 1, 1, 2, 2, 4, 4, … steps, so 9 QP
-//! stages cover `N = 40`. Each interval is one exact step of its own
+//! into QP stages of one or more steps ([`Blocking`], move blocking on a
+//! non-uniform grid): by default 1, 1, 2, 2, 4, 4, … steps, so 9
+//! stages cover `N = 40`. Each stage is one exact step of its own
 //! length with one input; the cost is an integral over time ([`Weights`]
 //! are per second), so a stage counts with its length in seconds, against
 //! the reference averaged over it, and one tuning cues the same at every

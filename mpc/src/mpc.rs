@@ -195,11 +195,11 @@ impl<C: Chain> Mpc<C> {
             qp_legs,
         )?;
         let leg_bounds = qp_legs.map(|legs| LegBounds::new(legs.leg_limits(), settings.dt()));
-        let horizon = grid.intervals();
+        let stages = grid.stages();
         let lti = (settings.mode() == Mode::Lti).then(|| Lti {
             y0,
             jac: jac.clone(),
-            rest: Trajectory::new(n, horizon),
+            rest: Trajectory::new(n, stages),
         });
         let mut qdd_scale = [1.0; MAX_DOF];
         for (i, s) in qdd_scale.iter_mut().enumerate().take(n) {
@@ -213,15 +213,15 @@ impl<C: Chain> Mpc<C> {
             grid,
             lti,
             leg_bounds,
-            plan: Trajectory::new(n, horizon),
+            plan: Trajectory::new(n, stages),
             plan_valid: 0,
             plan_prev: [0.0; MAX_DOF],
             plan_e_prev: [0.0; 6],
-            lin: Trajectory::new(n, horizon),
-            trial: Trajectory::new(n, horizon),
-            best: Trajectory::new(n, horizon),
-            refs: vec![[0.0; 6]; horizon],
-            outputs: vec![[0.0; 6]; horizon],
+            lin: Trajectory::new(n, stages),
+            trial: Trajectory::new(n, stages),
+            best: Trajectory::new(n, stages),
+            refs: vec![[0.0; 6]; stages],
+            outputs: vec![[0.0; 6]; stages],
             jac,
             qdd_scale,
             u_prev: [0.0; MAX_DOF],
@@ -260,8 +260,8 @@ impl<C: Chain> Mpc<C> {
 
     /// Forgets the plan, the last command and the counters.
     pub fn reset(&mut self) {
-        let (n, intervals) = (self.envelope.dof(), self.grid.intervals());
-        self.plan = Trajectory::new(n, intervals);
+        let (n, stages) = (self.envelope.dof(), self.grid.stages());
+        self.plan = Trajectory::new(n, stages);
         self.plan_valid = 0;
         self.plan_prev = [0.0; MAX_DOF];
         self.plan_e_prev = [0.0; 6];
@@ -278,11 +278,11 @@ impl<C: Chain> Mpc<C> {
     /// With [`crate::CueObjective::Perceived`] it holds no tracking term
     /// (the perceived one lives in the QP's vestibular states only).
     pub fn plan_cost(&self, reference: &[[f64; 6]]) -> f64 {
-        let mut refs = vec![[0.0; 6]; self.grid.intervals()];
+        let mut refs = vec![[0.0; 6]; self.grid.stages()];
         if fill_window(&mut refs, reference, &self.grid, self.settings.horizon()).is_err() {
             return f64::NAN;
         }
-        let mut outputs = vec![[0.0; 6]; self.grid.intervals()];
+        let mut outputs = vec![[0.0; 6]; self.grid.stages()];
         let model = model_of(&self.chain, self.settings.mode());
         let n = self.envelope.dof();
         plan_cost(
@@ -464,7 +464,7 @@ impl<C: Chain> Mpc<C> {
             return;
         }
         let model = model_of(&self.chain, self.settings.mode());
-        for k in 0..self.grid.intervals() {
+        for k in 0..self.grid.stages() {
             let mut y = [0.0; 6];
             model.eval_with_jacobian(
                 self.lin.q(k),
@@ -614,12 +614,12 @@ fn plan_cost(
     }
     objective.evaluate(traj, grid, outputs, refs, u_prev, e_prev)
         + legs.map_or(0.0, |(legs, bounds)| {
-            leg_rows::penalty(legs, bounds, traj, grid.intervals())
+            leg_rows::penalty(legs, bounds, traj, grid.stages())
         })
 }
 
-/// Averages the first `horizon` rows of `reference` over each interval of
-/// `grid` into `refs` (the stage cost of an interval stands for all its
+/// Averages the first `horizon` rows (steps) of `reference` over each
+/// stage of `grid` into `refs` (the cost of a stage stands for all its
 /// steps), holding the last row; every used row must be finite.
 fn fill_window(
     refs: &mut [[f64; 6]],

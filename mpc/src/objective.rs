@@ -123,12 +123,12 @@ impl Objective {
 
     /// Full cost of a trajectory on `grid` whose outputs at the nodes are
     /// `outputs[k]`, against the references `refs[k]`, after the command
-    /// `u_prev` that left the tracking error `e_prev`. Each interval's stage cost is weighted by its length in s
-    /// (the cost is an integral over time), the jerk term of each input
-    /// change by one over the spacing of the two inputs (so it is
-    /// `∫ (dqdd/dt)² dt` of the inputs joined at their middles);
-    /// state-bound violations cost [`STATE_SLACK_PENALTY`] per unit of
-    /// [`Objective::slack`], as in the QP.
+    /// `u_prev` that left the tracking error `e_prev`. Each stage's cost is
+    /// weighted by its length in s (the cost is an integral over time), the
+    /// jerk term of each input change by one over the spacing of the two
+    /// inputs (so it is `∫ (dqdd/dt)² dt` of the inputs joined at their
+    /// middles); state-bound violations cost [`STATE_SLACK_PENALTY`] per
+    /// unit of [`Objective::slack`], as in the QP.
     pub fn evaluate(
         &self,
         traj: &Trajectory,
@@ -139,10 +139,10 @@ impl Objective {
         e_prev: &[f64; 6],
     ) -> f64 {
         let n = self.dof;
-        let horizon = outputs.len();
+        let stages = outputs.len();
         let mut cost = 0.0;
         let mut e_before = *e_prev;
-        for k in 0..horizon {
+        for k in 0..stages {
             let weight = grid.duration(k);
             let spacing = grid.input_spacing(k);
             let node_spacing = grid.node_spacing(k);
@@ -160,11 +160,11 @@ impl Objective {
                     + self.position[i] * q[i] * q[i]
                     + self.velocity[i] * qd[i] * qd[i];
                 cost += self.input_rate[i] / spacing * (u[i] - before[i]).powi(2)
-                    + STATE_SLACK_PENALTY * self.slack(i, q[i], qd[i], k + 1 == horizon);
+                    + STATE_SLACK_PENALTY * self.slack(i, q[i], qd[i], k + 1 == stages);
             }
             cost += weight * stage;
         }
-        let (q, qd) = (traj.q(horizon), traj.qd(horizon));
+        let (q, qd) = (traj.q(stages), traj.qd(stages));
         for i in 0..n {
             cost +=
                 self.terminal_position[i] * q[i] * q[i] + self.terminal_velocity[i] * qd[i] * qd[i];

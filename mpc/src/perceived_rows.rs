@@ -87,7 +87,7 @@ impl PerceivedRows {
     /// and over its step.
     pub fn new(perception: &Perception, weights: &Weights, grid: &TimeGrid, dt: f64) -> Self {
         let models = perception.vestibular();
-        let durations: Vec<f64> = (0..grid.intervals()).map(|k| grid.duration(k)).collect();
+        let durations: Vec<f64> = (0..grid.stages()).map(|k| grid.duration(k)).collect();
         let step = models.discretise(dt);
         for (c, d) in step.iter().enumerate() {
             debug_assert_eq!(d.n, OFFSET[c + 1] - OFFSET[c]);
@@ -307,7 +307,7 @@ mod tests {
         let perception = Perception::default();
         let rows = PerceivedRows::new(&perception, &Weights::default(), &grid, dt);
         let g = perception.gravity();
-        let inputs: Vec<[f64; 6]> = (0..grid.intervals())
+        let inputs: Vec<[f64; 6]> = (0..grid.stages())
             .map(|k| {
                 let t = k as f64;
                 [

@@ -1,5 +1,5 @@
 //! Trajectories on the QP's time grid: states `x_0..x_M` at the nodes,
-//! inputs `u_0..u_{M−1}` held over the intervals.
+//! inputs `u_0..u_{M−1}` held over the stages.
 
 use crate::grid::TimeGrid;
 use crate::integrator;
@@ -9,7 +9,7 @@ use crate::state::{State, MAX_DOF};
 #[derive(Clone, Debug)]
 pub(crate) struct Trajectory {
     dof: usize,
-    intervals: usize,
+    stages: usize,
     q: Vec<f64>,
     qd: Vec<f64>,
     qdd: Vec<f64>,
@@ -17,13 +17,13 @@ pub(crate) struct Trajectory {
 
 impl Trajectory {
     /// All-zero trajectory.
-    pub fn new(dof: usize, intervals: usize) -> Self {
+    pub fn new(dof: usize, stages: usize) -> Self {
         Trajectory {
             dof,
-            intervals,
-            q: vec![0.0; (intervals + 1) * dof],
-            qd: vec![0.0; (intervals + 1) * dof],
-            qdd: vec![0.0; intervals * dof],
+            stages,
+            q: vec![0.0; (stages + 1) * dof],
+            qd: vec![0.0; (stages + 1) * dof],
+            qdd: vec![0.0; stages * dof],
         }
     }
 
@@ -47,19 +47,19 @@ impl Trajectory {
     /// the input the plan held one step after it (the last is repeated).
     pub fn shift(&mut self, grid: &TimeGrid) {
         let n = self.dof;
-        for k in 0..self.intervals {
+        for k in 0..self.stages {
             let from = grid.shift_source(k);
             self.qdd.copy_within(from * n..(from + 1) * n, k * n);
         }
     }
 
     /// Recomputes the states from `x0` by exact integration of the inputs
-    /// over the intervals of `grid`.
+    /// over the stages of `grid`.
     pub fn rollout(&mut self, x0: &State, grid: &TimeGrid) {
         let n = self.dof;
         self.q[..n].copy_from_slice(x0.q());
         self.qd[..n].copy_from_slice(x0.qd());
-        for k in 0..self.intervals {
+        for k in 0..self.stages {
             let h = grid.duration(k);
             for i in 0..n {
                 let j = k * n + i;
@@ -98,7 +98,7 @@ impl Trajectory {
 /// Read-only view of the MPC's current plan on its time grid (see
 /// [`crate::Blocking`]): states `x_0..=x_M` at the nodes (with `x_0` the
 /// state of the last step) and inputs `u_0..u_{M−1}` held over the
-/// intervals. `u_0` is always the command the last step returned (after a
+/// stages. `u_0` is always the command the last step returned (after a
 /// fallback the rest is the shifted previous plan), so the first step of
 /// the plan is exactly what the motion system does until the next step.
 ///
@@ -121,7 +121,7 @@ impl Trajectory {
 /// let mut mpc = Mpc::new(Point(limits), Settings::builder().horizon(10).build().unwrap()).unwrap();
 /// mpc.step(&State::neutral(1).unwrap(), &[[1.0, 0.0, 9.81, 0.0, 0.0, 0.0]]);
 /// let plan = mpc.plan();
-/// assert_eq!(plan.intervals(), 5); // blocks 1, 1, 2, 2, 4
+/// assert_eq!(plan.stages(), 5); // blocks 1, 1, 2, 2, 4
 /// assert_eq!(plan.step_of(5), 10);
 /// assert!(plan.q(5)[0] > 0.0); // it accelerated forward
 /// ```
@@ -136,9 +136,9 @@ impl<'a> Plan<'a> {
         Plan { traj, grid }
     }
 
-    /// Number of intervals `M` (nodes `0..=M`).
-    pub fn intervals(&self) -> usize {
-        self.traj.intervals
+    /// Number of stages `M` (nodes `0..=M`).
+    pub fn stages(&self) -> usize {
+        self.traj.stages
     }
 
     /// Time of node `k ∈ 0..=M` in steps of `dt` from now.
@@ -156,7 +156,7 @@ impl<'a> Plan<'a> {
         self.traj.qd(k)
     }
 
-    /// Inputs held over interval `k ∈ 0..M`.
+    /// Inputs held over stage `k ∈ 0..M`.
     pub fn qdd(&self, k: usize) -> &'a [f64] {
         self.traj.qdd(k)
     }
@@ -189,7 +189,7 @@ impl<'a> Plan<'a> {
     /// assert_eq!(half.qd()[0], cmd.qdd()[0] * 0.025);
     /// ```
     pub fn sample(&self, t: f64) -> Option<Sample> {
-        let m = self.intervals();
+        let m = self.stages();
         let dt = self.grid.duration(0) / self.grid.steps(0) as f64;
         let end = self.grid.step_of(m) as f64 * dt;
         if !(0.0..=end).contains(&t) {
@@ -245,9 +245,9 @@ mod tests {
     use super::*;
 
     /// On blocks [1, 2, 3] (steps 0 | 1 2 | 3 4 5), a shift by one step
-    /// gives node 0 (step 1) interval 1's input, node 1 (step 2) interval
-    /// 1's, node 2 (step 4) interval 2's; and a rollout integrates each
-    /// input over its interval's length exactly.
+    /// gives node 0 (step 1) stage 1's input, node 1 (step 2) stage 1's,
+    /// node 2 (step 4) stage 2's; and a rollout integrates each input over
+    /// its stage's length exactly.
     #[test]
     fn shift_and_rollout_follow_the_grid() {
         let grid = TimeGrid::new(&[1, 2, 3], 0.1);

@@ -1,8 +1,8 @@
 //! The sparse QP of the MPC, built once with a fixed sparsity pattern and
 //! updated in place each step.
 //!
-//! Stages `k = 0..M` are the intervals of the [`TimeGrid`], of `h_k`
-//! seconds each. Variables, stage by stage: `u_k` (n), `y_k` (6, the
+//! Stages `k = 0..M` are those of the [`TimeGrid`], of `h_k` seconds
+//! each. Variables, stage by stage: `u_k` (n), `y_k` (6, the
 //! linearised outputs at node `k`), `σ_k` (3 false-rotation slacks, if the
 //! limit is on), `ξ_{k+1}` (n state-bound slacks), `q_{k+1}` (n),
 //! `qd_{k+1}` (n), with leg rows the leg slack `η_{k+1}` and, with the
@@ -78,7 +78,7 @@ const NOT_A_VARIABLE: usize = usize::MAX;
 #[derive(Clone, Copy, Debug)]
 struct Layout {
     dof: usize,
-    horizon: usize,
+    stages: usize,
     slacks: usize,
     /// Whether the stages carry a leg slack `η`.
     legs: bool,
@@ -121,7 +121,7 @@ impl Layout {
         self.q(k, i) + self.dof
     }
     fn vars(&self) -> usize {
-        self.horizon * self.stage()
+        self.stages * self.stage()
     }
     /// The leg slack `η_k`, `k ∈ 1..=M` (with `legs` only).
     fn eta(&self, k: usize) -> usize {
@@ -133,7 +133,7 @@ impl Layout {
         2 * (k * self.dof + i)
     }
     fn output_row(&self, k: usize, c: usize) -> usize {
-        2 * self.dof * self.horizon + 6 * k + c
+        2 * self.dof * self.stages + 6 * k + c
     }
 }
 
@@ -171,7 +171,7 @@ pub(crate) struct Problem {
     layout: Layout,
     /// The scaled weights, for the grid-dependent entries.
     objective: Objective,
-    /// Length of each interval in s: the weight of its stage cost.
+    /// Length of each stage in s: the weight of its cost.
     durations: Vec<f64>,
     /// Time from the previous node to each node in s (the output rate).
     node_spacing: Vec<f64>,
@@ -197,7 +197,7 @@ pub(crate) struct Problem {
 }
 
 impl Problem {
-    /// Builds the QP on the current intervals of `grid`. `jac_rows`/
+    /// Builds the QP on the stages of `grid`. `jac_rows`/
     /// `jac_cols` must be a validated pattern and `jac` its values for the
     /// initial `A` (the fixed Jacobian in [`crate::Mode::Lti`]); every
     /// stage is linearised with `jac` about `y0` at rest until
@@ -218,10 +218,10 @@ impl Problem {
         legs: Option<&dyn Legs>,
     ) -> Result<Self, Error> {
         let n = envelope.dof();
-        let horizon = grid.intervals();
+        let stages = grid.stages();
         let layout = Layout {
             dof: n,
-            horizon,
+            stages,
             slacks: if objective.rotation.is_some() {
                 ROTATION_AXES.len()
             } else {
@@ -244,7 +244,7 @@ impl Problem {
         // `w (u_k − u_{k−1})² / s_k` with `s_k` the spacing of the two
         // inputs, the terminal costs; the same cost as `Objective::evaluate`.
         let mut p = Triplets::default();
-        for k in 0..horizon {
+        for k in 0..stages {
             let h = grid.duration(k);
             let spacing = grid.input_spacing(k);
             let node_spacing = grid.node_spacing(k);
@@ -266,7 +266,7 @@ impl Problem {
                     p.push(before, before, 2.0 * jerk);
                     p.push(before, u, -2.0 * jerk);
                 }
-                let terminal = k + 1 == horizon;
+                let terminal = k + 1 == stages;
                 let (tp, tv) = if terminal {
                     (
                         objective.terminal_position[i],
@@ -285,7 +285,7 @@ impl Problem {
             rows.push_cost(&layout, &mut p, &mut lin);
         }
         let (p, _) = p.build(layout.vars(), layout.vars());
-        for k in 0..horizon {
+        for k in 0..stages {
             for i in 0..n {
                 lin[layout.xi(k + 1, i)] = STATE_SLACK_PENALTY;
             }
@@ -297,7 +297,7 @@ impl Problem {
         // Constraints.
         let mut a = Triplets::default();
         let mut b = Vec::new();
-        for k in 0..horizon {
+        for k in 0..stages {
             let h = grid.duration(k);
             for i in 0..n {
                 let row = layout.dynamics_row(k, i);
@@ -312,10 +312,10 @@ impl Problem {
                 }
             }
         }
-        b.resize(2 * n * horizon, 0.0);
-        let mut jac_pos = vec![NOT_A_VARIABLE; horizon * nnz];
-        let mut triplet_of = vec![NOT_A_VARIABLE; horizon * nnz];
-        for k in 0..horizon {
+        b.resize(2 * n * stages, 0.0);
+        let mut jac_pos = vec![NOT_A_VARIABLE; stages * nnz];
+        let mut triplet_of = vec![NOT_A_VARIABLE; stages * nnz];
+        for k in 0..stages {
             for c in 0..6 {
                 a.push(layout.output_row(k, c), layout.y(k, c), 1.0);
             }
@@ -330,7 +330,7 @@ impl Problem {
                 triplet_of[k * nnz + e] = a.push(layout.output_row(k, jac_rows[e]), var, -jac[e]);
             }
         }
-        b.resize(b.len() + 6 * horizon, 0.0);
+        b.resize(b.len() + 6 * stages, 0.0);
         if let Some(rows) = &mut perceived {
             rows.push_equalities(&layout, &mut a, &mut b);
         }
@@ -350,7 +350,7 @@ impl Problem {
                 b.push(edge);
             }
         };
-        for k in 0..horizon {
+        for k in 0..stages {
             for i in 0..n {
                 let bounds = envelope.qp_bounds(i);
                 let (sq, sqd, _) = envelope.half_ranges(i);
@@ -373,7 +373,7 @@ impl Problem {
         let rotation_row = b.len();
         let rotation_limit = objective.rotation.map_or(0.0, |(limit, _)| limit);
         if objective.rotation.is_some() {
-            for k in 0..horizon {
+            for k in 0..stages {
                 for (a_idx, &axis) in ROTATION_AXES.iter().enumerate() {
                     let (y, s) = (layout.y(k, axis), layout.sigma(k, a_idx));
                     a.push(b.len(), y, 1.0);
@@ -388,7 +388,7 @@ impl Problem {
             }
         }
         let mut leg_rows = legs
-            .map(|legs| LegRows::push_rows(legs, settings.dt(), horizon, &layout, &mut a, &mut b));
+            .map(|legs| LegRows::push_rows(legs, settings.dt(), stages, &layout, &mut a, &mut b));
         if let Some(rows) = &mut perceived {
             rows.push_bands(&layout, &mut a, &mut b);
         }
@@ -397,9 +397,9 @@ impl Problem {
         let terminal_dofs: Vec<TerminalDof> = (0..n)
             .filter(|&i| envelope.is_boxed(i))
             .map(|i| TerminalDof {
-                q: layout.q(horizon, i),
-                qd: layout.qd(horizon, i),
-                xi: layout.xi(horizon, i),
+                q: layout.q(stages, i),
+                qd: layout.qd(stages, i),
+                xi: layout.xi(stages, i),
                 sq: envelope.half_ranges(i).0,
                 bounds: envelope.qp_bounds(i),
             })
@@ -416,7 +416,7 @@ impl Problem {
 
         let rows = b.len();
         let (mut a_matrix, position) = a.build(rows, layout.vars());
-        let rest = Trajectory::new(n, horizon);
+        let rest = Trajectory::new(n, stages);
         if let (Some(rows), Some(legs)) = (&mut leg_rows, legs) {
             // The leg rows at rest before Clarabel sees (and equilibrates) A.
             rows.locate(&position);
@@ -444,8 +444,8 @@ impl Problem {
             last_times: Default::default(),
             layout,
             objective: objective.clone(),
-            durations: (0..horizon).map(|k| grid.duration(k)).collect(),
-            node_spacing: (0..horizon).map(|k| grid.node_spacing(k)).collect(),
+            durations: (0..stages).map(|k| grid.duration(k)).collect(),
+            node_spacing: (0..stages).map(|k| grid.node_spacing(k)).collect(),
             first_spacing: grid.input_spacing(0),
             solver,
             a_nz,
@@ -460,7 +460,7 @@ impl Problem {
             perceived,
             deadline: None,
         };
-        for k in 0..horizon {
+        for k in 0..stages {
             problem.set_stage(k, y0, jac, &rest, &rest_state(n));
         }
         Ok(problem)
@@ -614,7 +614,7 @@ impl Problem {
     /// who rolls them out exactly).
     pub fn read_inputs(&self, traj: &mut Trajectory) {
         let x = self.solver.x();
-        for k in 0..self.layout.horizon {
+        for k in 0..self.layout.stages {
             for (i, u) in traj.qdd_mut(k).iter_mut().enumerate() {
                 *u = x[self.layout.u(k, i)];
             }
@@ -627,7 +627,7 @@ impl Problem {
         std::array::from_fn(|c| self.solver.x()[self.layout.y(k, c)])
     }
 
-    /// The solved state `(q_k, qd_k)` of DoF `i`, `k ∈ 1..=N`.
+    /// The solved state `(q_k, qd_k)` of DoF `i`, `k ∈ 1..=M`.
     #[cfg(test)]
     pub fn state(&self, k: usize, i: usize) -> (f64, f64) {
         let x = self.solver.x();
@@ -697,7 +697,7 @@ mod tests {
 
     /// Solves from a moving state toward a strong sustained reference on
     /// the growing grid (blocks of 1 to 8 steps) and checks the solution
-    /// against independent evaluations: exact dynamics over each interval,
+    /// against independent evaluations: exact dynamics over each stage,
     /// the output linearisation, the cost of `Objective` (the solver's
     /// `½zᵀPz + qᵀz` plus the dropped constants), the terminal cones and
     /// zero state slacks (the hard bounds are feasible here), to 1e-6
@@ -707,12 +707,12 @@ mod tests {
     fn solution_satisfies_model_and_cost() {
         let (tol, cost_tol) = (1e-6, 1e-6);
         let (grid, envelope, objective, mut problem) = setup(30, &JAC);
-        let horizon = grid.intervals();
-        assert_eq!(horizon, 8); // 1, 1, 2, 2, 4, 4, 8, 8
+        let stages = grid.stages();
+        assert_eq!(stages, 8); // 1, 1, 2, 2, 4, 4, 8, 8
         let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
         let u_prev = [1.0, -0.5];
         let e_prev = [0.3, 0.0, 0.0, 0.0, -0.02, 0.0];
-        let refs: Vec<[f64; 6]> = (0..horizon)
+        let refs: Vec<[f64; 6]> = (0..stages)
             .map(|k| {
                 [
                     0.5 + 0.25 * k as f64,
@@ -727,17 +727,17 @@ mod tests {
         problem.set_initial_state(&x0);
         problem.set_previous_input(&u_prev);
         problem.set_references(&refs, &e_prev);
-        let rest = Trajectory::new(2, horizon);
-        for k in 0..horizon {
+        let rest = Trajectory::new(2, stages);
+        for k in 0..stages {
             problem.set_stage(k, &Y0, &JAC, &rest, &x0);
         }
         let (outcome, iterations) = problem.solve();
         assert_eq!(outcome, QpOutcome::Solved);
         assert!(iterations > 0);
-        let mut traj = Trajectory::new(2, horizon);
+        let mut traj = Trajectory::new(2, stages);
         problem.read_inputs(&mut traj);
         traj.rollout(&x0, &grid);
-        let mut outputs = vec![[0.0; 6]; horizon];
+        let mut outputs = vec![[0.0; 6]; stages];
         for (k, out) in outputs.iter_mut().enumerate() {
             for i in 0..2 {
                 let (q, qd) = problem.state(k + 1, i);
@@ -775,7 +775,7 @@ mod tests {
         );
         for i in 0..2 {
             let b = envelope.qp_bounds(i);
-            let (q, qd) = problem.state(horizon, i);
+            let (q, qd) = problem.state(stages, i);
             assert!(qd * qd <= 2.0 * b.brake_up * (b.q.1 - q) + tol);
             assert!(qd * qd <= 2.0 * b.brake_down * (q - b.q.0) + tol);
         }
@@ -794,13 +794,13 @@ mod tests {
         let (grid, envelope, objective, mut problem) = setup(10, &JAC);
         let x0 = State::new(&[0.29, 0.0], &[0.5, 0.0]).unwrap();
         problem.set_initial_state(&x0);
-        let rest = Trajectory::new(2, grid.intervals());
-        problem.set_references(&vec![Y0; grid.intervals()], &[0.0; 6]);
-        for k in 0..grid.intervals() {
+        let rest = Trajectory::new(2, grid.stages());
+        problem.set_references(&vec![Y0; grid.stages()], &[0.0; 6]);
+        for k in 0..grid.stages() {
             problem.set_stage(k, &Y0, &JAC, &rest, &x0);
         }
         assert_eq!(problem.solve().0, QpOutcome::Solved);
-        let mut traj = Trajectory::new(2, grid.intervals());
+        let mut traj = Trajectory::new(2, grid.stages());
         problem.read_inputs(&mut traj);
         let bounds = envelope.qp_bounds(0);
         assert!(
@@ -817,15 +817,15 @@ mod tests {
             "{} vs {excess}",
             problem.slack(1, 0)
         );
-        for k in 1..=grid.intervals() {
+        for k in 1..=grid.stages() {
             assert!(problem.slack(k, 1).abs() < 1e-6);
         }
         // At the optimum every slack is the smallest that admits the
         // rolled-out state, which is what the nonlinear cost charges.
         traj.rollout(&x0, &grid);
-        for k in 1..=grid.intervals() {
+        for k in 1..=grid.stages() {
             for i in 0..2 {
-                let terminal = k == grid.intervals();
+                let terminal = k == grid.stages();
                 let needed = objective.slack(i, traj.q(k)[i], traj.qd(k)[i], terminal);
                 assert!(
                     (problem.slack(k, i) - needed).abs() < 1e-5,
@@ -842,8 +842,8 @@ mod tests {
     #[test]
     fn in_place_update_matches_fresh_build() {
         let (grid, _, _, mut updated) = setup(10, &JAC);
-        let horizon = grid.intervals();
-        let rest = Trajectory::new(2, horizon);
+        let stages = grid.stages();
+        let rest = Trajectory::new(2, stages);
         let x0 = State::new(&[0.0, 0.1], &[0.2, 0.0]).unwrap();
         let jac = [1.0, -9.0, 0.8];
         let r = [0.8, 0.0, G, 0.0, 0.0, 0.0];
@@ -851,13 +851,13 @@ mod tests {
         updated.solve();
         for p in [&mut updated, &mut fresh] {
             p.set_initial_state(&x0);
-            p.set_references(&vec![r; horizon], &[0.0; 6]);
-            for k in 0..horizon {
+            p.set_references(&vec![r; stages], &[0.0; 6]);
+            for k in 0..stages {
                 p.set_stage(k, &Y0, &jac, &rest, &x0);
             }
             assert_eq!(p.solve().0, QpOutcome::Solved);
         }
-        let (mut a, mut b) = (Trajectory::new(2, horizon), Trajectory::new(2, horizon));
+        let (mut a, mut b) = (Trajectory::new(2, stages), Trajectory::new(2, stages));
         updated.read_inputs(&mut a);
         fresh.read_inputs(&mut b);
         let diff = a.max_input_change(&b, &[1.0, 1.0]);

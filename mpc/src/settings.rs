@@ -136,11 +136,11 @@ impl Settings {
     pub fn dt(&self) -> f64 {
         self.dt
     }
-    /// How the horizon's steps are grouped into QP intervals.
+    /// How the horizon's steps are grouped into QP stages.
     pub fn blocking(&self) -> &Blocking {
         &self.blocking
     }
-    /// The QP intervals' lengths in steps (they sum to `N`).
+    /// The QP stages' lengths in steps (they sum to `N`).
     pub fn blocks(&self) -> &[usize] {
         &self.blocks
     }
@@ -286,7 +286,7 @@ impl SettingsBuilder {
         self.inner.dt = dt;
         self
     }
-    /// Grouping of the horizon's steps into QP intervals. Default
+    /// Grouping of the horizon's steps into QP stages. Default
     /// [`Blocking::Growing`]`(2)`: 9 QP stages for `N = 40`, 5–8× faster per
     /// step than [`Blocking::Uniform`] and within 6 % of its tracking at
     /// `N = 20, 40` (docs/RESULTS.md).
@@ -406,7 +406,7 @@ impl SettingsBuilder {
     }
 
     /// What [`SettingsBuilder::build`] checks, without building: the error
-    /// it would give, else the QP intervals' lengths.
+    /// it would give, else the QP stages' lengths.
     pub(crate) fn check(&self) -> Result<Vec<usize>, Error> {
         let s = &self.inner;
         if !(1..=1000).contains(&s.horizon) {

@@ -203,7 +203,7 @@ impl StageProblem {
         legs: Option<&dyn Legs>,
     ) -> Result<Self, Error> {
         let n = envelope.dof();
-        let m = grid.intervals();
+        let m = grid.stages();
         let (u, q, qd) = (|i| i, |i| n + i, |i| 2 * n + i);
         let up = |i| 3 * n + i;
         let vest = |s| 4 * n + s;
@@ -888,8 +888,8 @@ mod tests {
     }
 
     /// The test model's outputs along `traj`, evaluated directly.
-    fn outputs(traj: &Trajectory, horizon: usize) -> Vec<[f64; 6]> {
-        (0..horizon)
+    fn outputs(traj: &Trajectory, stages: usize) -> Vec<[f64; 6]> {
+        (0..stages)
             .map(|k| {
                 [
                     traj.qdd(k)[0] - G * traj.q(k)[1],
@@ -906,7 +906,7 @@ mod tests {
     /// Solves from a moving state toward a strong sustained reference on
     /// the growing grid (blocks of 1 to 8 steps) and
     /// checks the solution against independent evaluations: the states
-    /// against the exact dynamics over each interval, every slack against
+    /// against the exact dynamics over each stage, every slack against
     /// the least that admits the rolled-out state (the penalty is exact),
     /// the terminal conditions, and the QP's cost against
     /// `Objective::evaluate` on the directly evaluated outputs: equal up
@@ -915,12 +915,12 @@ mod tests {
     #[test]
     fn solution_satisfies_model_and_cost() {
         let (grid, envelope, objective, mut problem) = setup(30, &JAC);
-        let horizon = grid.intervals();
-        assert_eq!(horizon, 8); // 1, 1, 2, 2, 4, 4, 8, 8
+        let stages = grid.stages();
+        assert_eq!(stages, 8); // 1, 1, 2, 2, 4, 4, 8, 8
         let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
         let u_prev = [1.0, -0.5];
         let e_prev = [0.3, 0.0, 0.0, 0.0, -0.02, 0.0];
-        let refs: Vec<[f64; 6]> = (0..horizon)
+        let refs: Vec<[f64; 6]> = (0..stages)
             .map(|k| {
                 [
                     0.5 + 0.25 * k as f64,
@@ -936,12 +936,12 @@ mod tests {
         let (outcome, iterations) = problem.solve();
         assert_eq!(outcome, Outcome::Solved);
         assert!(iterations > 0);
-        let mut traj = Trajectory::new(2, horizon);
+        let mut traj = Trajectory::new(2, stages);
         problem.read_inputs(&mut traj);
         traj.rollout(&x0, &grid);
         let (z, slacks) = solution(&problem);
         let (z_roll, least) = point(&problem.qp, &traj, &u_prev);
-        for k in 0..=horizon {
+        for k in 0..=stages {
             for (i, (a, b)) in z[k].iter().zip(&z_roll[k]).enumerate() {
                 assert!((a - b).abs() < 1e-6, "stage {k} entry {i}: {a} vs {b}");
             }
@@ -954,14 +954,7 @@ mod tests {
             problem.qp.objective(&z, &zeta)
         };
         let direct = |traj: &Trajectory| {
-            objective.evaluate(
-                traj,
-                &grid,
-                &outputs(traj, horizon),
-                &refs,
-                &u_prev,
-                &e_prev,
-            )
+            objective.evaluate(traj, &grid, &outputs(traj, stages), &refs, &u_prev, &e_prev)
         };
         let best = direct(&traj);
         let constant = best - qp_cost(&traj);
@@ -973,8 +966,8 @@ mod tests {
             "{solver_cost} vs {at_solution}"
         );
         for (scale, phase) in [(0.3, 0.0), (1.0, 1.3)] {
-            let mut other = Trajectory::new(2, horizon);
-            for k in 0..horizon {
+            let mut other = Trajectory::new(2, stages);
+            for k in 0..stages {
                 for i in 0..2 {
                     let du = scale * (0.7 * k as f64 + phase + i as f64).sin();
                     other.qdd_mut(k)[i] = traj.qdd(k)[i] + du;
@@ -987,7 +980,7 @@ mod tests {
         }
         for i in 0..2 {
             let b = envelope.qp_bounds(i);
-            let (q, qd) = (traj.q(horizon)[i], traj.qd(horizon)[i]);
+            let (q, qd) = (traj.q(stages)[i], traj.qd(stages)[i]);
             assert!(qd * qd <= 2.0 * b.brake_up * (b.q.1 - q) + 1e-6);
             assert!(qd * qd <= 2.0 * b.brake_down * (q - b.q.0) + 1e-6);
         }
@@ -1012,7 +1005,7 @@ mod tests {
     #[test]
     fn unreachable_bounds_cost_slack_not_infeasibility() {
         let (grid, envelope, objective, mut problem) = setup(10, &JAC);
-        let m = grid.intervals();
+        let m = grid.stages();
         let x0 = State::new(&[0.29, 0.0], &[0.5, 0.0]).unwrap();
         write(&mut problem, &x0, &[0.0; 2], &vec![Y0; m], &[0.0; 6], &JAC);
         assert_eq!(problem.solve().0, Outcome::Solved);
@@ -1056,7 +1049,7 @@ mod tests {
     fn in_place_update_matches_fresh_build() {
         let tolerance = 1e-5;
         let (grid, _, _, mut updated) = setup(10, &JAC);
-        let m = grid.intervals();
+        let m = grid.stages();
         let x0 = State::new(&[0.0, 0.1], &[0.2, 0.0]).unwrap();
         let jac = [1.0, -9.0, 0.8];
         let r = [0.8, 0.0, G, 0.0, 0.0, 0.0];

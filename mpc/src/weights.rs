@@ -26,9 +26,9 @@ use crate::weight_name::Weight;
 /// where the workspace runs out costs nothing extra) and the last line is the
 /// false-rotation penalty of
 /// [`Settings::false_rotation_limit`](crate::Settings::false_rotation_limit).
-/// On the QP grid each interval's terms are weighted by its length; the jerk of the
+/// On the QP grid each stage's terms are weighted by its length; the jerk of the
 /// piecewise-constant accelerations is their change over the time between
-/// the middles of two intervals, the first one against the last applied
+/// the middles of two stages, the first one against the last applied
 /// command. Specific force in m/s², rates in rad/s, time in s.
 ///
 /// The tracking, washout and effort defaults are the per-step weights tuned

@@ -68,7 +68,7 @@ fn sample_outside_the_horizon_is_none() {
     assert!(plan.sample(f64::NAN).is_none());
     assert!(plan.sample(1.0 + 1e-9).is_none());
     let end = plan.sample(1.0).unwrap();
-    let last = plan.intervals();
+    let last = plan.stages();
     for i in 0..6 {
         assert!((end.q()[i] - plan.q(last)[i]).abs() < 1e-12);
     }

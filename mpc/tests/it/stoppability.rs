@@ -52,12 +52,12 @@ fn plans_end_stoppable() {
             cmd.status()
         );
         let plan = mpc.plan();
-        let n = plan.intervals();
+        let m = plan.stages();
         for i in 0..6 {
-            for k in 0..=n {
+            for k in 0..=m {
                 assert!(plan.q(k)[i] >= lim.q_min[i] && plan.q(k)[i] <= lim.q_max[i]);
             }
-            let (q, qd) = (plan.q(n)[i], plan.qd(n)[i]);
+            let (q, qd) = (plan.q(m)[i], plan.qd(m)[i]);
             let a = lim.qdd_max[i];
             assert!(qd * qd <= 2.0 * a * (lim.q_max[i] - q), "dof {i}");
             assert!(qd * qd <= 2.0 * a * (q - lim.q_min[i]), "dof {i}");
