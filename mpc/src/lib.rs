@@ -156,6 +156,8 @@ mod settings;
 mod stage_problem;
 mod state;
 mod terminal;
+#[cfg(test)]
+mod test_model;
 mod timing;
 mod vestibular;
 mod weight_name;

@@ -664,30 +664,11 @@ fn rest_state(n: usize) -> State {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::chain::Limits;
-
-    const G: f64 = 9.81;
-
-    /// Linear two-DoF model `[x, θ]`: `f_x = ẍ − g θ`, `f_z = g`, `ω_y = θ̇`.
-    const ROWS: [usize; 3] = [0, 0, 4];
-    const COLS: [usize; 3] = [4, 1, 3];
-    const JAC: [f64; 3] = [1.0, -G, 1.0];
-    const Y0: [f64; 6] = [0.0, 0.0, G, 0.0, 0.0, 0.0];
+    use crate::test_model::{self, COLS, G, JAC, ROWS, Y0};
 
     /// The test QP: two DoFs, `horizon` steps on the default grid.
     fn setup(horizon: usize, jac: &[f64]) -> (TimeGrid, Envelope, Objective, Problem) {
-        let limits = Limits {
-            q_min: vec![-0.3, -0.35],
-            q_max: vec![0.3, 0.35],
-            qd_min: vec![-0.5, -0.5],
-            qd_max: vec![0.5, 0.5],
-            qdd_min: vec![-5.0, -3.0],
-            qdd_max: vec![5.0, 3.0],
-        };
-        let settings = Settings::builder().horizon(horizon).build().unwrap();
-        let grid = TimeGrid::new(settings.blocks(), settings.dt());
-        let envelope = Envelope::new(&limits, &["x", "theta"], settings.dt()).unwrap();
-        let objective = Objective::new(&settings, &envelope);
+        let (settings, grid, envelope, objective) = test_model::setup(horizon);
         let problem = Problem::new(
             &settings, &grid, &envelope, &objective, &ROWS, &COLS, &Y0, jac, None,
         )
