@@ -690,21 +690,12 @@ mod tests {
         let (grid, envelope, objective, mut problem) = setup(30, &JAC);
         let stages = grid.stages();
         assert_eq!(stages, 8); // 1, 1, 2, 2, 4, 4, 8, 8
-        let x0 = State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap();
-        let u_prev = [1.0, -0.5];
-        let e_prev = [0.3, 0.0, 0.0, 0.0, -0.02, 0.0];
-        let refs: Vec<[f64; 6]> = (0..stages)
-            .map(|k| {
-                [
-                    0.5 + 0.25 * k as f64,
-                    0.0,
-                    G,
-                    0.0,
-                    0.2 - 0.03 * k as f64,
-                    0.0,
-                ]
-            })
-            .collect();
+        let test_model::MovingStart {
+            x0,
+            u_prev,
+            e_prev,
+            refs,
+        } = test_model::moving_start(stages);
         problem.set_initial_state(&x0);
         problem.set_previous_input(&u_prev);
         problem.set_references(&refs, &e_prev);

@@ -7,6 +7,7 @@ use crate::grid::TimeGrid;
 use crate::objective::Objective;
 use crate::safety::Envelope;
 use crate::settings::Settings;
+use crate::state::State;
 
 /// Gravity, m/s².
 pub const G: f64 = 9.81;
@@ -34,4 +35,34 @@ pub fn setup(horizon: usize) -> (Settings, TimeGrid, Envelope, Objective) {
     let envelope = Envelope::new(&limits, &["x", "theta"], settings.dt()).unwrap();
     let objective = Objective::new(&settings, &envelope);
     (settings, grid, envelope, objective)
+}
+
+/// A start moving toward a strong sustained reference: the state, the last
+/// input and tracking error, and the references of `stages` stages.
+pub struct MovingStart {
+    pub x0: State,
+    pub u_prev: [f64; 2],
+    pub e_prev: [f64; 6],
+    pub refs: Vec<[f64; 6]>,
+}
+
+/// The [`MovingStart`] of the solution tests.
+pub fn moving_start(stages: usize) -> MovingStart {
+    MovingStart {
+        x0: State::new(&[0.1, -0.05], &[0.3, 0.1]).unwrap(),
+        u_prev: [1.0, -0.5],
+        e_prev: [0.3, 0.0, 0.0, 0.0, -0.02, 0.0],
+        refs: (0..stages)
+            .map(|k| {
+                [
+                    0.5 + 0.25 * k as f64,
+                    0.0,
+                    G,
+                    0.0,
+                    0.2 - 0.03 * k as f64,
+                    0.0,
+                ]
+            })
+            .collect(),
+    }
 }
