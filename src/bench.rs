@@ -138,8 +138,8 @@ pub struct MpcCase {
 /// when pipelined) and of the pipelined worker, and the run's metrics.
 #[derive(Clone, Debug)]
 pub struct MpcTiming {
-    /// QP intervals of the grid.
-    pub intervals: usize,
+    /// QP stages of the grid.
+    pub stages: usize,
     /// Steps timed.
     pub steps: usize,
     /// µs per step: linearise, QP update, Clarabel solve (empty when
@@ -185,7 +185,7 @@ pub fn time_mpc(case: &MpcCase) -> Result<MpcTiming, Error> {
         .leg_rows(case.leg_rows)
         .solver(case.solver)
         .build()?;
-    let intervals = settings.blocks().len();
+    let stages = settings.blocks().len();
     let reference = Scenario::Urban.reference(case.dt)?;
     let chain = ResolvedChain::preset(case.preset);
     let plant = chain.chain(Variant::Exact)?;
@@ -205,7 +205,7 @@ pub fn time_mpc(case: &MpcCase) -> Result<MpcTiming, Error> {
     );
     let ((recorder, times), _) = observer;
     Ok(MpcTiming {
-        intervals,
+        stages,
         steps,
         phases: times.phases,
         worker: times.worker,

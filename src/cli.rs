@@ -332,7 +332,7 @@ pub struct ControllerArgs {
     /// MPC horizon in steps (default: the MPC default).
     #[arg(long)]
     pub horizon: Option<usize>,
-    /// QP intervals: uniform (one per step), growing (the default: 1, 1, 2,
+    /// QP stages: uniform (one per step), growing (the default: 1, 1, 2,
     /// 2, 4, 4, … steps), growing:R (each length R times) or block lengths
     /// in steps like 1,1,2,4.
     #[arg(long)]

@@ -50,7 +50,11 @@ struct MpcRow {
     dt: f64,
     horizon: usize,
     blocking: String,
+    /// The QP stages of the grid, under its first name (kept for the
+    /// scripts that read it; the same as `stages`).
     intervals: usize,
+    /// The QP stages of the grid.
+    stages: usize,
     steps: usize,
     step_us_p50: f64,
     step_us_p99: f64,
@@ -147,7 +151,8 @@ fn mpc_row(case: &MpcCase) -> Result<MpcRow, CliError> {
         dt: case.dt,
         horizon: case.horizon,
         blocking: case.blocking.to_string(),
-        intervals: t.intervals,
+        intervals: t.stages,
+        stages: t.stages,
         steps: t.steps,
         step_us_p50: micros(m.step_time_p50),
         step_us_p99: micros(m.step_time_p99),

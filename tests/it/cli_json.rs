@@ -376,6 +376,7 @@ fn bench_mpc_rows_with_and_without_leg_rows() {
             "horizon",
             "blocking",
             "intervals",
+            "stages",
             "steps",
             "pipelined",
             "realtime",
@@ -383,6 +384,9 @@ fn bench_mpc_rows_with_and_without_leg_rows() {
         for key in keys {
             assert_eq!(pair[0][key], pair[1][key], "{key}");
         }
+        // `intervals` is the first name of `stages`.
+        assert_eq!(pair[0]["intervals"], pair[0]["stages"]);
+        assert!(pair[0]["stages"].as_u64().is_some_and(|m| m > 0));
         for r in pair {
             assert_eq!(r["chain"], "moog-class");
             assert!(r["fallbacks"].as_u64().is_some(), "fallbacks: {r}");
