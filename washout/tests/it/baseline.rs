@@ -7,6 +7,20 @@ use std::path::Path;
 
 use crate::common::REST;
 use crate::{global_washout, tape_washout};
+
+/// The closed loop of `preset`'s exact chain under its global washout
+/// tuning at step `dt`, from neutral along `reference`.
+fn global_run(preset: Preset, reference: &studies::Reference, dt: f64) -> studies::Simulation {
+    let plant = presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
+    let layout = preset.chain().layout().unwrap();
+    let mut w = Washout::new(plant, &layout, global_washout(preset, dt)).unwrap();
+    simulate(
+        plant,
+        &mut w,
+        reference.samples(),
+        &State::neutral(plant.dof()).unwrap(),
+    )
+}
 use kinematics_gen::{parse_config, Preset, Stage, Variant};
 use mpc::perception::SPECIFIC_FORCE;
 use mpc::{MotionCueing, State};
@@ -21,19 +35,8 @@ use washout::{Washout, WashoutSettings, WashoutSettingsBuilder};
 fn global_tuning_stays_inside_the_workspace() {
     let dt = 0.05;
     for &preset in Preset::ALL {
-        let def = preset.chain();
-        let plant =
-            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         for &scenario in Scenario::ALL {
-            let reference = scenario.reference(dt).unwrap();
-            let mut w =
-                Washout::new(plant, &def.layout().unwrap(), global_washout(preset, dt)).unwrap();
-            let sim = simulate(
-                plant,
-                &mut w,
-                reference.samples(),
-                &State::neutral(plant.dof()).unwrap(),
-            );
+            let sim = global_run(preset, &scenario.reference(dt).unwrap(), dt);
             let m = sim.metrics();
             let peak = m.workspace_use.iter().fold(0.0f64, |a, &b| a.max(b));
             println!(
@@ -349,8 +352,6 @@ fn shipped_tuning_renders_sustained_cues() {
     let mut missed = Vec::new();
     for &preset in Preset::ALL {
         let def = preset.chain();
-        let plant =
-            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
         let drives = [
             ("braking", Scenario::Braking.reference(dt).unwrap()),
             ("long braking", long.clone()),
@@ -358,14 +359,7 @@ fn shipped_tuning_renders_sustained_cues() {
             ("lane change", Scenario::LaneChange.reference(dt).unwrap()),
         ];
         for (name, reference) in &drives {
-            let mut w =
-                Washout::new(plant, &def.layout().unwrap(), global_washout(preset, dt)).unwrap();
-            let sim = simulate(
-                plant,
-                &mut w,
-                reference.samples(),
-                &State::neutral(plant.dof()).unwrap(),
-            );
+            let sim = global_run(preset, reference, dt);
             let m = sim.metrics();
             assert_eq!((m.fallbacks, m.limit_violations), (0, 0), "{preset} {name}");
             let rails = def
