@@ -193,6 +193,19 @@ const WARM_COMPLEMENTARITY: f64 = 3e-2;
 /// no-allocation test's drive; 0.99 took more everywhere.)
 const STEP_FRACTION: f64 = 0.995;
 
+/// An affine step shorter than this gets Mehrotra's second-order term
+/// scaled by its length squared (the term of the step that can be taken)
+/// instead of the full term. The full term of a blocked affine step, many
+/// times longer than the step taken, drove some QPs into cycles (terminal
+/// rows and a box row at two nodes trading activity every four
+/// iterations) or jammed pairs at `tλ ≪ μ`: over the five drives of every
+/// preset at 100 Hz the longest QP of a run fell from 17–63 iterations to
+/// 11–43 (QPs of 35 or more: 20 → 1, cold retries too), at 20 Hz from
+/// 7–56 to 7–30, with the f RMSE equal to four digits. Thresholds 0.05 to
+/// 0.35 measured alike; scaling every corrector (1.0) lengthened Ruby
+/// Space's urban QPs (longest 32 → 40).
+const SHORT_AFFINE_STEP: f64 = 0.1;
+
 /// Diagonal shifts of the regularisation ladder, relative to the largest
 /// diagonal entry of `H̃_uu` (and at least this absolutely).
 const REGULARISATION: [f64; 5] = [0.0, 1e-12, 1e-10, 1e-8, 1e-6];
@@ -556,9 +569,17 @@ impl RiccatiSolver {
             // Corrector.
             std::mem::swap(&mut self.dt, &mut self.dt_aff);
             std::mem::swap(&mut self.dlambda, &mut self.dlambda_aff);
+            // Mehrotra's second-order term, of the affine step that can be
+            // taken where that step is short.
+            let second_order = if alpha_aff < SHORT_AFFINE_STEP {
+                alpha_aff * alpha_aff
+            } else {
+                1.0
+            };
             for i in 0..self.t.len() {
-                self.rc[i] =
-                    self.lambda[i] * self.t[i] + self.dt_aff[i] * self.dlambda_aff[i] - sigma * mu;
+                self.rc[i] = self.lambda[i] * self.t[i]
+                    + second_order * self.dt_aff[i] * self.dlambda_aff[i]
+                    - sigma * mu;
             }
             self.newton(qp);
             let alpha = self.step_length();

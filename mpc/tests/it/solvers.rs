@@ -136,3 +136,36 @@ fn closed_loop_matches_clarabel() {
         }
     }
 }
+
+/// The Riccati solver's longest QPs at 100 Hz stay short: on drives where
+/// the full Mehrotra corrector of a blocked affine step cycled or jammed
+/// (moog-class's corner up to 63 iterations in one QP, the hexapod's 55,
+/// with cold retries), no step takes more than 30 iterations (21 and 19
+/// with the corrector's safeguard, `qp::riccati`'s `SHORT_AFFINE_STEP`).
+#[test]
+fn longest_qps_stay_short_at_100_hz() {
+    for preset in [Preset::MoogClass, Preset::Hexapod] {
+        let chain =
+            presets::chain(preset.name(), Variant::Exact.name()).expect("a generated preset");
+        let settings = Settings::builder()
+            .solver(Solver::Riccati)
+            .dt(0.01)
+            .horizon(200)
+            .build()
+            .unwrap();
+        let reference = Scenario::Corner.reference(settings.dt()).unwrap();
+        let mut controller = mpc::Mpc::new(chain, settings).unwrap();
+        let initial = State::neutral(chain.dof()).unwrap();
+        let mut longest = 0;
+        let mut watch = |s: &studies::Step| longest = longest.max(s.command.solver_iterations());
+        studies::simulate_with(
+            chain,
+            &mut controller,
+            reference.samples(),
+            &initial,
+            &mut watch,
+        );
+        assert!(longest <= 30, "{preset}: a QP of {longest} iterations");
+        assert_eq!(controller.stats().fallbacks, 0, "{preset}");
+    }
+}
