@@ -2,7 +2,8 @@
 //! (`valgrind --tool=callgrind`): the urban scenario at 100 Hz (dt 0.01 s,
 //! N 200, the default grid) on a generated preset, for the first `STEPS`
 //! steps. Prints the steps, fallbacks, QP solves and solver iterations, so
-//! an instruction count can be divided per step and per iteration.
+//! an instruction count can be divided per step and per iteration, and the
+//! median, 99th percentile and largest of the iterations per step.
 //!
 //! `cargo run --release -p cuegen-mpc --example step_profile -- PRESET STEPS [legs=on|off] [blocking=B] [tol=T] [scenario=S] [solver=clarabel|riccati] [objective=physical|perceived] [mode=rti|sqp|lti|mrp]`
 //!
@@ -11,7 +12,7 @@
 
 use kinematics_gen::{Preset, Variant};
 use mpc::{Blocking, Mode, Mpc, Settings, State};
-use studies::{simulate, Scenario};
+use studies::{percentile, simulate_with, Recorder, Scenario, Step};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -54,17 +55,24 @@ fn main() {
     let mut mpc = Mpc::new(chain, settings).unwrap();
     let reference = scenario.reference(dt).unwrap();
     let samples = &reference.samples()[..steps.min(reference.samples().len())];
-    let sim = simulate(
+    let mut per_step = Vec::with_capacity(samples.len());
+    let count = |s: &Step| per_step.push(s.command.solver_iterations());
+    let mut observers = (Recorder::new(chain, dt, samples.len()), count);
+    let last = simulate_with(
         chain,
         &mut mpc,
         samples,
         &State::neutral(chain.dof()).unwrap(),
+        &mut observers,
     );
+    let sim = observers.0.finish(last);
     let m = sim.metrics();
     let stats = mpc.stats();
     let f = (m.rmse[..3].iter().map(|e| e * e).sum::<f64>() / 3.0).sqrt();
+    per_step.sort_unstable();
+    let at = |p| percentile(&per_step, p).unwrap_or(0);
     println!(
-        "{preset} {scenario} steps {} fallbacks {} qp_solves {} iterations {} violations {} f_rmse {f:.4} f_hf {:.4} omega_hf {:.5}",
+        "{preset} {scenario} steps {} fallbacks {} qp_solves {} iterations {} violations {} f_rmse {f:.4} f_hf {:.4} omega_hf {:.5} step_iterations p50/p99/max {}/{}/{}",
         stats.steps,
         stats.fallbacks,
         stats.qp_solves,
@@ -72,5 +80,8 @@ fn main() {
         m.limit_violations,
         m.smoothness.f_hf,
         m.smoothness.omega_hf,
+        at(0.5),
+        at(0.99),
+        at(1.0),
     );
 }
