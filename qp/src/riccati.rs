@@ -186,11 +186,14 @@ const WARM_SLACK_MARGIN: f64 = 1e-2;
 const WARM_MULTIPLIER_FLOOR: f64 = 1e-3;
 const WARM_COMPLEMENTARITY: f64 = 3e-2;
 
-/// Fraction of the way to the boundary that a step may go. (0.998 and
-/// 0.999 took 3–8 % fewer iterations on Sapphire Space's urban drive,
-/// but 0.998 had a fallback on the hexapod's lane change and 12 % more
-/// iterations on its braking, and 0.999 a reduced-accuracy QP in the
-/// no-allocation test's drive; 0.99 took more everywhere.)
+/// Fraction of the way to the boundary that a step may go. (0.998 takes
+/// 3.5 % fewer iterations at 100 Hz and 2 % fewer at 20 Hz over the five
+/// drives of every preset, with the corrector's safeguard
+/// [`SHORT_AFFINE_STEP`], but had 2 fallbacks on Ruby Space's urban drive
+/// at 50 Hz, and before the safeguard one on the hexapod's lane change;
+/// 0.999 a QP of 54 iterations on Ruby Space's urban drive at 20 Hz (and
+/// before, a reduced-accuracy QP in the no-allocation test's drive); 0.99
+/// took more iterations everywhere.)
 const STEP_FRACTION: f64 = 0.995;
 
 /// An affine step shorter than this gets Mehrotra's second-order term
