@@ -842,6 +842,7 @@ impl RiccatiSolver {
                         &mut self.touched,
                         &mut self.mark,
                     );
+                    self.touched.sort_unstable();
                     let (touched, v) = (&self.touched, &self.scratch);
                     add_square_upper(h, nz, touched.len(), |p| (touched[p], v[touched[p]]), g);
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
@@ -893,6 +894,7 @@ impl RiccatiSolver {
                         &mut self.mark,
                     );
                     let start = self.arena.len();
+                    self.touched.sort_unstable();
                     for &i in &self.touched {
                         self.arena.push((i, self.scratch[i]));
                     }
@@ -920,6 +922,7 @@ impl RiccatiSolver {
                             touch(i, &mut self.touched, &mut self.mark);
                         }
                     }
+                    self.touched.sort_unstable();
                     let (touched, v) = (&self.touched, &self.scratch);
                     add_square_upper(
                         h,
@@ -1262,7 +1265,9 @@ struct Member {
 /// `h ← h + s·a aᵀ` on the upper triangle of `h` (column-major,
 /// `ld × ld`) for the sparse `a` with entries `entry(0..len)` (index,
 /// value): each pair of entries once, into entry `(min, max)` (twice if
-/// a pattern repeats an index).
+/// a pattern repeats an index). Strictly ascending indices (the usual
+/// case: the rows' patterns, the sorted touched lists) take a loop
+/// without the `(min, max)` of every pair.
 fn add_square_upper(
     h: &mut [f64],
     ld: usize,
@@ -1271,6 +1276,19 @@ fn add_square_upper(
     s: f64,
 ) {
     if s == 0.0 {
+        return;
+    }
+    if (1..len).all(|p| entry(p - 1).0 < entry(p).0) {
+        for q in 0..len {
+            let (j, aj) = entry(q);
+            let column = &mut h[j * ld..j * ld + j + 1];
+            let sa = s * aj;
+            for p in 0..q {
+                let (i, ai) = entry(p);
+                column[i] += sa * ai;
+            }
+            column[j] += sa * aj;
+        }
         return;
     }
     for p in 0..len {
@@ -1810,6 +1828,39 @@ mod tests {
         assert!(
             (0..200).all(|i| !converging.stalled_after(0.5_f64.powi(i)) && !converging.settled())
         );
+    }
+
+    /// `add_square_upper` adds the upper triangle of `s·a aᵀ` for
+    /// ascending, unordered and repeating patterns alike.
+    #[test]
+    fn square_update_matches_dense_product() {
+        let ld = 5;
+        for pattern in [
+            &[(0, 1.5), (2, -2.0), (4, 0.5)][..],
+            &[(4, 0.5), (0, 1.5), (2, -2.0)],
+            &[(1, 1.0), (3, 2.0), (1, -0.25)],
+        ] {
+            let mut dense_a = [0.0; 5];
+            for &(i, v) in pattern {
+                dense_a[i] += v;
+            }
+            let mut h = vec![0.0; ld * ld];
+            add_square_upper(&mut h, ld, pattern.len(), |p| pattern[p], 0.7);
+            for j in 0..ld {
+                for i in 0..ld {
+                    let expected = if i <= j {
+                        0.7 * dense_a[i] * dense_a[j]
+                    } else {
+                        0.0
+                    };
+                    assert!(
+                        (h[j * ld + i] - expected).abs() <= 1e-15,
+                        "{pattern:?} ({i}, {j}): {} against {expected}",
+                        h[j * ld + i]
+                    );
+                }
+            }
+        }
     }
 
     /// The small QP solves.
