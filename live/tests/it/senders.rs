@@ -334,9 +334,10 @@ fn forza_idle_fades_and_keeps_the_latch() {
 }
 
 /// The corner drive replayed as Forza packets and as `CUE1` packets, each
-/// into its own server: every packet used, each tick's reference the same
-/// drive sample in both runs (to `f32` rounding), so the platform moves
-/// the same to within what that rounding makes of it.
+/// into its own server (the two runs at once, on their own ports: each
+/// takes the drive's length in real time): every packet used, each tick's
+/// reference the same drive sample in both runs (to `f32` rounding), so
+/// the platform moves the same to within what that rounding makes of it.
 #[test]
 fn forza_replay_cues_as_cue1() {
     let drive = Scenario::Corner.reference(DT).unwrap();
@@ -353,7 +354,11 @@ fn forza_replay_cues_as_cue1() {
             },
         )
     };
-    let (cue1, forza) = (replayed(Format::Cuegen), replayed(Format::Forza));
+    let (cue1, forza) = std::thread::scope(|s| {
+        let cue1 = s.spawn(|| replayed(Format::Cuegen));
+        let forza = replayed(Format::Forza);
+        (cue1.join().unwrap(), forza)
+    });
     for r in [&cue1.report, &forza.report] {
         assert_eq!(r.used, samples.len() as u64, "{r:?}");
         assert_eq!((r.malformed, r.late, r.foreign), (0, 0, 0));

@@ -99,36 +99,44 @@ fn run_and_check(preset: Preset, mode: HexapodLimits, reference: &[[f64; 6]], wh
     m.fallbacks
 }
 
-/// Every scenario, both presets, both limits modes. Fallbacks over all
-/// five scenarios (1,960 steps at 20 Hz), bounded at the measured counts:
-/// none on moog-class (51–56 per run without leg rows), one (box) and two
-/// (legs) on Sapphire Space, where braking from the urban drive's and the
-/// braking manoeuvre's far poses meets a leg the plan had kept inside.
-#[test]
-fn legs_stay_inside_on_every_scenario() {
-    for preset in [Preset::MoogClass, Preset::SapphireSpace] {
-        for mode in [HexapodLimits::Box, HexapodLimits::Legs] {
-            let mut fallbacks = 0;
-            for scenario in Scenario::ALL {
-                let reference = scenario.reference(0.05).unwrap();
-                fallbacks += run_and_check(preset, mode, reference.samples(), scenario.name());
-            }
-            println!(
-                "{} {mode:?}: {fallbacks} fallbacks on all scenarios",
-                preset.name()
-            );
-            let bound = match (preset, mode) {
-                (Preset::SapphireSpace, HexapodLimits::Box) => 1,
-                (Preset::SapphireSpace, HexapodLimits::Legs) => 2,
-                _ => 0,
-            };
-            assert!(
-                fallbacks <= bound,
-                "{} {mode:?}: {fallbacks}",
-                preset.name()
-            );
+/// Every scenario, both presets (a test each, so that they run side by
+/// side), both limits modes. Fallbacks over all five scenarios (1,960
+/// steps at 20 Hz), bounded at the measured counts: none on moog-class
+/// (51–56 per run without leg rows), one (box) and two (legs) on Sapphire
+/// Space, where braking from the urban drive's and the braking manoeuvre's
+/// far poses meets a leg the plan had kept inside.
+fn legs_stay_inside_on_every_scenario(preset: Preset) {
+    for mode in [HexapodLimits::Box, HexapodLimits::Legs] {
+        let mut fallbacks = 0;
+        for scenario in Scenario::ALL {
+            let reference = scenario.reference(0.05).unwrap();
+            fallbacks += run_and_check(preset, mode, reference.samples(), scenario.name());
         }
+        println!(
+            "{} {mode:?}: {fallbacks} fallbacks on all scenarios",
+            preset.name()
+        );
+        let bound = match (preset, mode) {
+            (Preset::SapphireSpace, HexapodLimits::Box) => 1,
+            (Preset::SapphireSpace, HexapodLimits::Legs) => 2,
+            _ => 0,
+        };
+        assert!(
+            fallbacks <= bound,
+            "{} {mode:?}: {fallbacks}",
+            preset.name()
+        );
     }
+}
+
+#[test]
+fn legs_stay_inside_on_every_scenario_moog_class() {
+    legs_stay_inside_on_every_scenario(Preset::MoogClass);
+}
+
+#[test]
+fn legs_stay_inside_on_every_scenario_sapphire_space() {
+    legs_stay_inside_on_every_scenario(Preset::SapphireSpace);
 }
 
 const G: f64 = 9.81;
