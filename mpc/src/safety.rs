@@ -268,9 +268,14 @@ impl Envelope {
         q[..n].copy_from_slice(state.q());
         qd[..n].copy_from_slice(state.qd());
         u[..n].copy_from_slice(qdd);
-        // Steps to rest at full braking, plus the commanded step and one.
+        // Steps to rest at full braking from the speeds after the
+        // commanded step (from the speeds before it, a command that speeds
+        // a DoF up left the end of its braking path unchecked), plus the
+        // commanded step and one.
         let steps = (0..n)
-            .map(|i| qd[i].abs() / (self.qdd_max[i].min(-self.qdd_min[i]) * self.dt))
+            .map(|i| {
+                (qd[i] + u[i] * self.dt).abs() / (self.qdd_max[i].min(-self.qdd_min[i]) * self.dt)
+            })
             .fold(0.0, f64::max)
             .min(1e5) as usize
             + 2;
@@ -308,17 +313,22 @@ impl Envelope {
             }
             q = qs;
             qd = vs;
-            if qd[..n].iter().all(|&v| v.abs() <= f64::EPSILON) {
+            if qd[..n].iter().all(|&v| v.abs() <= REST_SPEED) {
                 break;
             }
             let next = State::new(&q[..n], &qd[..n]).expect("finite integration of finite values");
             self.brake(&next, &mut u[..n]);
         }
         // `steps` covers the braking law to rest (each step removes a·dt of
-        // speed, the last one the rest).
-        true
+        // speed, the last one the rest): a path that is not at rest by then
+        // is not admitted.
+        qd[..n].iter().all(|&v| v.abs() <= REST_SPEED)
     }
 }
+
+/// A speed (m/s or rad/s) below which the braking path is at rest: what
+/// the braking law's last step leaves of a speed is rounding.
+const REST_SPEED: f64 = 1e-9;
 
 /// Distance `D(v)` travelled by the discrete braking law from speed `v ≥ 0`
 /// with deceleration `a > 0` and step `dt` (see the module doc).
