@@ -341,6 +341,7 @@ pub(crate) fn braking_distance(v: f64, a: f64, dt: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cuegen_runtime::LegLimits;
 
     /// `D(v)` equals the distance of simulating the braking law step by
     /// step (exact integration), to rounding.
@@ -397,6 +398,58 @@ mod tests {
             }
         }
         assert!(checked > 1000, "{checked}");
+    }
+
+    /// Six legs of length `1 + q` on the one DoF of [`envelope`].
+    struct OneDofLegs(LegLimits);
+
+    impl Legs for OneDofLegs {
+        fn leg_limits(&self) -> &LegLimits {
+            &self.0
+        }
+        fn leg_jacobian_rows(&self) -> &[usize] {
+            &[0, 1, 2, 3, 4, 5]
+        }
+        fn leg_jacobian_cols(&self) -> &[usize] {
+            &[0; 6]
+        }
+        fn leg_lengths(&self, q: &[f64], length: &mut [f64; 6]) {
+            *length = [1.0 + q[0]; 6];
+        }
+        fn eval_legs(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            legs: &mut LegOutputs,
+            jac: &mut [f64],
+        ) {
+            legs.length = [1.0 + q[0]; 6];
+            legs.velocity = [qd[0]; 6];
+            legs.acceleration = [qdd[0]; 6];
+            jac.fill(1.0);
+        }
+    }
+
+    /// A command that speeds the DoF up (0.1 → 0.35 m/s) needs two braking
+    /// steps after it, where the speed before it needed one: the legs'
+    /// check follows the path to rest (27.5 mm on), so a stroke ending at
+    /// 26 mm refuses the command, and one at 50 mm admits it.
+    #[test]
+    fn leg_check_follows_the_braking_path_to_rest() {
+        let e = envelope();
+        let state = State::new(&[0.0], &[0.1]).unwrap();
+        let legs = |length_max| {
+            OneDofLegs(LegLimits {
+                length_min: 0.9,
+                length_max,
+                velocity_max: 1.0,
+                acceleration_max: 5.0,
+            })
+        };
+        assert!(e.is_admissible(&state, &[5.0]));
+        assert!(!e.is_safe(Some(&legs(1.026)), &state, &[5.0]));
+        assert!(e.is_safe(Some(&legs(1.05)), &state, &[5.0]));
     }
 
     /// Limits with a wrong sign or length are rejected with their data.
