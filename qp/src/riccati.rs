@@ -26,7 +26,7 @@ use std::time::Instant;
 
 use crate::dense;
 use crate::outcome::{Outcome, QpFailure};
-use crate::stage_qp::{Quad, Stage, StageQp};
+use crate::stage_qp::{Quad, Span, Stage, StageQp};
 
 /// Settings of the Riccati solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -269,9 +269,16 @@ pub struct RiccatiSolver {
     touched: Vec<usize>,
     mark: Vec<bool>,
     /// Scratch of the slack elimination: the members of one group and
-    /// their gradients.
+    /// its quadratic rows' gradients.
     members: Vec<Member>,
-    arena: Vec<(usize, f64)>,
+    arena_index: Vec<usize>,
+    arena_value: Vec<f64>,
+    /// Every slack's coupling vector `Σ c (Γ_l − Γ_u) a` over its group
+    /// (sorted pattern and values), written by the factorisation for the
+    /// Newton steps' gradients, at `coupling_span`.
+    coupling_index: Vec<usize>,
+    coupling_value: Vec<f64>,
+    coupling_span: Vec<Span>,
     iterations: u32,
     objective: f64,
     /// Multipliers of the last solution, and whether there is one.
@@ -338,8 +345,9 @@ impl RiccatiSolver {
         }
         let m = first;
         let stages = horizon + 1;
-        // Largest slack group: members and their gradients' entries
-        // (a quadratic row's gradient has at most `nz`).
+        // Largest slack group: members and its quadratic rows' gradients'
+        // entries (at most `nz` each); every coupling vector has at most
+        // `nz` entries.
         let (mut max_members, mut max_arena) = (0, 0);
         for s in &qp.stages {
             for j in 0..s.penalties.len() {
@@ -351,8 +359,8 @@ impl RiccatiSolver {
                     .quads
                     .iter()
                     .filter(|q| q.slack.is_some_and(|(k, _)| k == j));
-                let members = rows.clone().count() + quads.clone().count();
-                let arena = rows.map(|r| r.a.len).sum::<usize>() + quads.count() * nz;
+                let members = rows.count() + quads.clone().count();
+                let arena = quads.count() * nz;
                 max_members = max_members.max(members);
                 max_arena = max_arena.max(arena);
             }
@@ -399,7 +407,11 @@ impl RiccatiSolver {
             touched: Vec::with_capacity(nz),
             mark: vec![false; nz],
             members: Vec::with_capacity(max_members),
-            arena: Vec::with_capacity(max_arena),
+            arena_index: Vec::with_capacity(max_arena),
+            arena_value: Vec::with_capacity(max_arena),
+            coupling_index: Vec::with_capacity(zeta * nz),
+            coupling_value: Vec::with_capacity(zeta * nz),
+            coupling_span: vec![Span { start: 0, len: 0 }; zeta],
             iterations: 0,
             objective: 0.0,
             warm_lambda: vec![0.0; m],
@@ -554,7 +566,7 @@ impl RiccatiSolver {
             for i in 0..self.t.len() {
                 self.rc[i] = self.lambda[i] * self.t[i];
             }
-            self.newton(qp);
+            self.newton(qp, false);
             let alpha_aff = self.step_length();
             let m = self.t.len().max(1) as f64;
             let mu_aff: f64 = (0..self.t.len())
@@ -584,7 +596,7 @@ impl RiccatiSolver {
                     + second_order * self.dt_aff[i] * self.dlambda_aff[i]
                     - sigma * mu;
             }
-            self.newton(qp);
+            self.newton(qp, true);
             let alpha = self.step_length();
             stall = if alpha < MIN_STEP { stall + 1 } else { 0 };
             self.take_step(alpha);
@@ -808,6 +820,8 @@ impl RiccatiSolver {
             self.inv_t[i] = 1.0 / self.t[i];
             self.gamma[i] = self.lambda[i] * self.inv_t[i];
         }
+        self.coupling_index.clear();
+        self.coupling_value.clear();
         for (k, s) in qp.stages.iter().enumerate() {
             // `H̄` on its upper triangle (rows `≤` column), all that the
             // recursion reads.
@@ -860,20 +874,16 @@ impl RiccatiSolver {
             // `−c_i c_j Γ_i Γ_j/p` per pair of different members.
             for j in 0..s.penalties.len() {
                 self.members.clear();
-                self.arena.clear();
+                self.arena_index.clear();
+                self.arena_value.clear();
                 let g0 = self.gamma[si.first + si.slack_pos(j)];
                 for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
                     let row = &s.rows[r];
                     let c = row.slack.expect("listed under its slack").1;
                     let [up, lo] = si.row_sides(r);
                     let (gu, gl) = (side(&self.gamma, si, up), side(&self.gamma, si, lo));
-                    let start = self.arena.len();
-                    for (&a, &v) in s.index[row.a.range()].iter().zip(&s.value[row.a.range()]) {
-                        self.arena.push((a, v));
-                    }
                     self.members.push(Member {
-                        start,
-                        len: self.arena.len() - start,
+                        pattern: Pattern::Row(row.a),
                         weight: (gu + gl) * c * c,
                         gamma: (gu, gl),
                         c,
@@ -893,15 +903,15 @@ impl RiccatiSolver {
                         &mut self.touched,
                         &mut self.mark,
                     );
-                    let start = self.arena.len();
+                    let start = self.arena_index.len();
                     self.touched.sort_unstable();
                     for &i in &self.touched {
-                        self.arena.push((i, self.scratch[i]));
+                        self.arena_index.push(i);
+                        self.arena_value.push(self.scratch[i]);
                     }
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
                     self.members.push(Member {
-                        start,
-                        len: self.arena.len() - start,
+                        pattern: Pattern::Arena(start, self.arena_index.len() - start),
                         weight: g * c * c,
                         gamma: (g, 0.0),
                         c,
@@ -910,28 +920,37 @@ impl RiccatiSolver {
                 }
                 let pivot = g0 + self.members.iter().map(|m| m.weight).sum::<f64>();
                 self.zeta_pivot[si.zeta + j] = pivot;
+                // The coupling vector `−w = Σ c_i (Γ_l − Γ_u) a_i`, kept for
+                // the Newton steps' gradients.
+                let arena = (&self.arena_index[..], &self.arena_value[..]);
+                for m in &self.members {
+                    let (idx, val) = m.pattern.entries(s, arena);
+                    for (&i, &v) in idx.iter().zip(val) {
+                        self.scratch[i] += m.coupling * v;
+                        touch(i, &mut self.touched, &mut self.mark);
+                    }
+                }
+                self.touched.sort_unstable();
+                let start = self.coupling_index.len();
+                for &i in &self.touched {
+                    self.coupling_index.push(i);
+                    self.coupling_value.push(self.scratch[i]);
+                }
+                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                let (ci, cv) = (&self.coupling_index[start..], &self.coupling_value[start..]);
+                self.coupling_span[si.zeta + j] = Span {
+                    start,
+                    len: ci.len(),
+                };
                 if self.members.len() > PAIRWISE_MEMBERS {
                     // Large groups (the legs' 18 rows): `Σ Γ a aᵀ − w wᵀ/p`
                     // as one rank-1 update over the group's columns.
                     for m in &self.members {
                         let (gu, gl) = m.gamma;
-                        let va = &self.arena[m.start..m.start + m.len];
-                        add_square_upper(h, nz, va.len(), |p| va[p], gu + gl);
-                        for &(i, v) in va {
-                            self.scratch[i] += m.coupling * v;
-                            touch(i, &mut self.touched, &mut self.mark);
-                        }
+                        let (idx, val) = m.pattern.entries(s, arena);
+                        add_square_upper(h, nz, idx.len(), |p| (idx[p], val[p]), gu + gl);
                     }
-                    self.touched.sort_unstable();
-                    let (touched, v) = (&self.touched, &self.scratch);
-                    add_square_upper(
-                        h,
-                        nz,
-                        touched.len(),
-                        |p| (touched[p], v[touched[p]]),
-                        -1.0 / pivot,
-                    );
-                    clear(&mut self.scratch, &mut self.touched, &mut self.mark);
+                    add_square_upper(h, nz, ci.len(), |p| (ci[p], cv[p]), -1.0 / pivot);
                     continue;
                 }
                 for (a, ma) in self.members.iter().enumerate() {
@@ -945,10 +964,10 @@ impl RiccatiSolver {
                             .sum::<f64>();
                     let (gu, gl) = ma.gamma;
                     let own = ((gu + gl) * rest + 4.0 * ma.c * ma.c * gu * gl) / pivot;
-                    let va = &self.arena[ma.start..ma.start + ma.len];
-                    add_square_upper(h, nz, va.len(), |p| va[p], own);
+                    let va = ma.pattern.entries(s, arena);
+                    add_square_upper(h, nz, va.0.len(), |p| (va.0[p], va.1[p]), own);
                     for mb in &self.members[a + 1..] {
-                        let vb = &self.arena[mb.start..mb.start + mb.len];
+                        let vb = mb.pattern.entries(s, arena);
                         let cross = -ma.coupling * mb.coupling / pivot;
                         add_symmetric_upper(h, nz, va, vb, cross);
                     }
@@ -1033,9 +1052,10 @@ impl RiccatiSolver {
     }
 
     /// The Newton step for the complementarity targets `rc` with the
-    /// current factorisation: fills `dz`, `dzeta`, `dt`, `dlambda`,
+    /// current factorisation: fills `dz`, `dzeta`, `dt`, `dlambda`, and
+    /// with `multipliers` (the step that is taken, not the predictor's)
     /// `pi_new`.
-    fn newton(&mut self, qp: &StageQp) {
+    fn newton(&mut self, qp: &StageQp, multipliers: bool) {
         let (nx, nu, nz) = (self.nx, self.nu, self.nx + self.nu);
         for i in 0..self.t.len() {
             self.rhs[i] = (self.lambda[i] * self.rp[i] - self.rc[i]) * self.inv_t[i];
@@ -1052,9 +1072,13 @@ impl RiccatiSolver {
             add_gradients(s, si, quad_w, rhs, g, zg);
             for j in 0..s.penalties.len() {
                 let f = -zg[j] / self.zeta_pivot[si.zeta + j];
-                coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
-                    axpy_sparse(idx, val, f * scale, g)
-                });
+                let span = self.coupling_span[si.zeta + j].range();
+                axpy_sparse(
+                    &self.coupling_index[span.clone()],
+                    &self.coupling_value[span],
+                    f,
+                    g,
+                );
             }
         }
         // Backward vector pass.
@@ -1123,7 +1147,7 @@ impl RiccatiSolver {
                     next[r] += v * head[k * nz + c];
                 }
             }
-            if k > 0 {
+            if multipliers && k > 0 {
                 // `π = P Δx + p`, by columns of the symmetric `P`.
                 let p = &self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
                 let dx = &self.dz[k * nz + nu..(k + 1) * nz];
@@ -1133,37 +1157,54 @@ impl RiccatiSolver {
                 }
             }
         }
-        // Slacks, then `Δt` and `Δλ`.
+        // `∇_z gᵀΔz` per inequality (a row's two sides from one product),
+        // the slacks from them, then `∇gᵀ(Δz, Δζ)` into `Δt` for the pass
+        // below.
         for (k, s) in qp.stages.iter().enumerate() {
             let si = &self.index[k];
             let dzk = &self.dz[k * nz..(k + 1) * nz];
-            let quad_w = &self.quad_w[self.quad_first[k]..];
+            let grad = &mut self.dt[si.first..si.first + si.kinds.len()];
+            for (r, (row, pair)) in s.rows.iter().zip(grad.chunks_exact_mut(2)).enumerate() {
+                debug_assert_eq!(si.row_sides(r), [2 * r, 2 * r + 1]);
+                let ad = dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk);
+                pair[0] = ad;
+                pair[1] = -ad;
+            }
+            for (qi, q) in s.quads.iter().enumerate() {
+                let w = self.quad_w[self.quad_first[k] + qi];
+                grad[si.quad_pos(qi)] =
+                    2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
+                        - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk);
+            }
+            // `Δζ = −(∇ζ + wᵀΔz)/p`, `wᵀΔz` summed over the members'
+            // products (not from the coupling vector: an active row's
+            // `aᵀΔz` is small, its weight large).
             for j in 0..s.penalties.len() {
                 let mut wdz = 0.0;
-                coupling(si, s, &self.gamma, quad_w, j, |idx, val, scale| {
-                    wdz += scale * dot(idx, val, dzk)
-                });
+                for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
+                    let c = s.rows[r].slack.expect("listed under its slack").1;
+                    let [up, lo] = si.row_sides(r);
+                    wdz += c * (side(&self.gamma, si, lo) - side(&self.gamma, si, up)) * grad[up];
+                }
+                for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
+                    let c = s.quads[qi].slack.expect("listed under its slack").1;
+                    let pos = si.quad_pos(qi);
+                    wdz -= side(&self.gamma, si, pos) * c * grad[pos];
+                }
                 self.dzeta[si.zeta + j] =
                     -(self.zeta_grad[si.zeta + j] + wdz) / self.zeta_pivot[si.zeta + j];
             }
             let dzeta = &self.dzeta[si.zeta..si.zeta + s.penalties.len()];
-            // `∇gᵀ(Δz, Δζ)` per inequality (a row's two sides from one
-            // product), into `Δt` for the pass below.
-            let grad = &mut self.dt[si.first..si.first + si.kinds.len()];
-            for (r, (row, pair)) in s.rows.iter().zip(grad.chunks_exact_mut(2)).enumerate() {
-                debug_assert_eq!(si.row_sides(r), [2 * r, 2 * r + 1]);
-                let relax = row.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
-                let ad = dot(&s.index[row.a.range()], &s.value[row.a.range()], dzk);
-                pair[0] = ad - relax;
-                pair[1] = -ad - relax;
+            for (row, pair) in s.rows.iter().zip(grad.chunks_exact_mut(2)) {
+                if let Some((j, c)) = row.slack {
+                    pair[0] -= c * dzeta[j];
+                    pair[1] -= c * dzeta[j];
+                }
             }
             for (qi, q) in s.quads.iter().enumerate() {
-                let w = self.quad_w[self.quad_first[k] + qi];
-                let relax = q.slack.map_or(0.0, |(j, c)| c * dzeta[j]);
-                grad[si.quad_pos(qi)] =
-                    2.0 * w * dot(&s.index[q.v.range()], &s.value[q.v.range()], dzk)
-                        - dot(&s.index[q.d.range()], &s.value[q.d.range()], dzk)
-                        - relax;
+                if let Some((j, c)) = q.slack {
+                    grad[si.quad_pos(qi)] -= c * dzeta[j];
+                }
             }
             for (g, &d) in grad[si.slack_pos(0)..].iter_mut().zip(dzeta) {
                 *g = -d;
@@ -1218,48 +1259,40 @@ impl RiccatiSolver {
     }
 }
 
-/// Calls `f(pattern, values, scale)` for every term of slack `j`'s
-/// coupling vector `Σ Γ ∇_z g ∇_ζ g` in a stage (`scale` times the sparse
-/// vector); `quad_w` holds the stage's quadratic rows' `vᵀz + v0`.
-fn coupling(
-    si: &StageIndex,
-    s: &Stage,
-    gamma: &[f64],
-    quad_w: &[f64],
-    j: usize,
-    mut f: impl FnMut(&[usize], &[f64], f64),
-) {
-    for &r in &si.slack_rows[si.slack_rows_ptr[j]..si.slack_rows_ptr[j + 1]] {
-        let row = &s.rows[r];
-        let c = row.slack.expect("listed under its slack").1;
-        let [up, lo] = si.row_sides(r);
-        let scale = c * (gamma[si.first + lo] - gamma[si.first + up]);
-        f(&s.index[row.a.range()], &s.value[row.a.range()], scale);
-    }
-    for &qi in &si.slack_quads[si.slack_quads_ptr[j]..si.slack_quads_ptr[j + 1]] {
-        let q = &s.quads[qi];
-        let c = q.slack.expect("listed under its slack").1;
-        let g = gamma[si.first + si.quad_pos(qi)];
-        f(
-            &s.index[q.v.range()],
-            &s.value[q.v.range()],
-            -g * c * 2.0 * quad_w[qi],
-        );
-        f(&s.index[q.d.range()], &s.value[q.d.range()], g * c);
-    }
-}
-
 /// One inequality (a row's two sides together) of a slack's group in the
-/// elimination: its gradient in the arena, `c² Σ Γ`, `(Γ_u, Γ_l)` (a
+/// elimination: where its gradient is, `c² Σ Γ`, `(Γ_u, Γ_l)` (a
 /// quadratic row's `Γ` and 0), `c` and its coupling `c (Γ_l − Γ_u)`.
 #[derive(Clone, Copy, Debug)]
 struct Member {
-    start: usize,
-    len: usize,
+    pattern: Pattern,
     weight: f64,
     gamma: (f64, f64),
     c: f64,
     coupling: f64,
+}
+
+/// Where a member's gradient is: a row's own pattern in its stage, or a
+/// quadratic row's gradient (which depends on the iterate) in the arena.
+#[derive(Clone, Copy, Debug)]
+enum Pattern {
+    Row(Span),
+    Arena(usize, usize),
+}
+
+impl Pattern {
+    /// The gradient's indices and values.
+    fn entries<'a>(
+        self,
+        s: &'a Stage,
+        arena: (&'a [usize], &'a [f64]),
+    ) -> (&'a [usize], &'a [f64]) {
+        match self {
+            Pattern::Row(span) => (&s.index[span.range()], &s.value[span.range()]),
+            Pattern::Arena(start, len) => {
+                (&arena.0[start..start + len], &arena.1[start..start + len])
+            }
+        }
+    }
 }
 
 /// `h ← h + s·a aᵀ` on the upper triangle of `h` (column-major,
@@ -1306,14 +1339,20 @@ fn add_square_upper(
 /// `h ← h + s·(a bᵀ + b aᵀ)` on the upper triangle of `h` for sparse `a`,
 /// `b`: each product `a_i b_j` goes to entry `(min, max)` of `(i, j)`,
 /// twice on the diagonal.
-fn add_symmetric_upper(h: &mut [f64], ld: usize, a: &[(usize, f64)], b: &[(usize, f64)], s: f64) {
+fn add_symmetric_upper(
+    h: &mut [f64],
+    ld: usize,
+    (ai, av): (&[usize], &[f64]),
+    (bi, bv): (&[usize], &[f64]),
+    s: f64,
+) {
     if s == 0.0 {
         return;
     }
-    for &(j, bj) in b {
+    for (&j, &bj) in bi.iter().zip(bv) {
         let sb = s * bj;
-        for &(i, ai) in a {
-            let v = sb * ai;
+        for (&i, &a) in ai.iter().zip(av) {
+            let v = sb * a;
             match i.cmp(&j) {
                 std::cmp::Ordering::Less => h[j * ld + i] += v,
                 std::cmp::Ordering::Greater => h[i * ld + j] += v,
@@ -1585,7 +1624,7 @@ mod tests {
         for i in 0..s.t.len() {
             s.rc[i] = s.lambda[i] * s.t[i] - 0.3 * s.lambda[i] * s.t[i];
         }
-        s.newton(&qp);
+        s.newton(&qp, true);
         // Dense: variables w = (z_k without x_0 and u_M, all ζ), then π.
         let mut var = vec![vec![usize::MAX; nz]; m + 1];
         let mut count = 0;
