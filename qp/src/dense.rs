@@ -93,7 +93,8 @@ pub fn solve_lower_rows(l: &[f64], n: usize, m: &mut [f64], cols: usize) {
 
 /// `P ← P − MᵀM` on the upper triangle of `P` (`cols × cols`, column
 /// `j` at `j·cols`, rows `0..=j` read), for `M` by rows of length
-/// `cols`; then the lower triangle mirrored from it, so that `P` is whole.
+/// `cols`; each result is mirrored into the lower triangle as it is
+/// written, so that `P` is whole.
 ///
 /// By blocks of [`GRAM_ROWS`] × [`GRAM_COLS`] entries of `P`, each summed
 /// over `M`'s rows in registers and subtracted once, so that every
@@ -107,11 +108,6 @@ pub fn subtract_gram_upper(m: &[f64], cols: usize, p: &mut [f64]) {
     }
     for jj in j..cols {
         gram_block::<1>(m, cols, jj, p);
-    }
-    for j in 0..cols {
-        for i in j + 1..cols {
-            p[j * cols + i] = p[i * cols + j];
-        }
     }
 }
 
@@ -146,10 +142,13 @@ fn gram_block<const W: usize>(m: &[f64], cols: usize, j: usize, p: &mut [f64]) {
                 }
             }
         }
-        for c in 0..W {
-            let col = &mut p[(j + c) * cols..(j + c + 1) * cols];
-            for q in 0..height.min((j + c + 1).saturating_sub(i)) {
-                col[i + q] -= acc[c][q];
+        for (c, acc) in acc.iter().enumerate() {
+            let jc = j + c;
+            for q in 0..height.min((jc + 1).saturating_sub(i)) {
+                let v = p[jc * cols + i + q] - acc[q];
+                p[jc * cols + i + q] = v;
+                // The mirror entry, written as the upper one is final.
+                p[(i + q) * cols + jc] = v;
             }
         }
         i += GRAM_ROWS;

@@ -273,12 +273,13 @@ pub struct RiccatiSolver {
     members: Vec<Member>,
     arena_index: Vec<usize>,
     arena_value: Vec<f64>,
-    /// Every slack's coupling vector `Σ c (Γ_l − Γ_u) a` over its group
-    /// (sorted pattern and values), written by the factorisation for the
-    /// Newton steps' gradients, at `coupling_span`.
+    /// Every slack's coupling vector `Σ c (Γ_l − Γ_u) a` over its group:
+    /// the sorted union of the members' patterns (fixed) at
+    /// `coupling_span`, and the values, written by the factorisation for
+    /// the Newton steps' gradients.
     coupling_index: Vec<usize>,
-    coupling_value: Vec<f64>,
     coupling_span: Vec<Span>,
+    coupling_value: Vec<f64>,
     iterations: u32,
     objective: f64,
     /// Multipliers of the last solution, and whether there is one.
@@ -345,6 +346,28 @@ impl RiccatiSolver {
         }
         let m = first;
         let stages = horizon + 1;
+        let (mut coupling_index, mut coupling_span) = (Vec::new(), Vec::with_capacity(zeta));
+        for s in &qp.stages {
+            for j in 0..s.penalties.len() {
+                let of = |slack: Option<(usize, f64)>| slack.is_some_and(|(k, _)| k == j);
+                let mut cols = Vec::new();
+                for row in s.rows.iter().filter(|r| of(r.slack)) {
+                    cols.extend_from_slice(&s.index[row.a.range()]);
+                }
+                for q in s.quads.iter().filter(|q| of(q.slack)) {
+                    cols.extend_from_slice(&s.index[q.v.range()]);
+                    cols.extend_from_slice(&s.index[q.d.range()]);
+                }
+                cols.sort_unstable();
+                cols.dedup();
+                let start = coupling_index.len();
+                coupling_index.extend_from_slice(&cols);
+                coupling_span.push(Span {
+                    start,
+                    len: cols.len(),
+                });
+            }
+        }
         // Largest slack group: members and its quadratic rows' gradients'
         // entries (at most `nz` each); every coupling vector has at most
         // `nz` entries.
@@ -409,9 +432,9 @@ impl RiccatiSolver {
             members: Vec::with_capacity(max_members),
             arena_index: Vec::with_capacity(max_arena),
             arena_value: Vec::with_capacity(max_arena),
-            coupling_index: Vec::with_capacity(zeta * nz),
-            coupling_value: Vec::with_capacity(zeta * nz),
-            coupling_span: vec![Span { start: 0, len: 0 }; zeta],
+            coupling_value: vec![0.0; coupling_index.len()],
+            coupling_index,
+            coupling_span,
             iterations: 0,
             objective: 0.0,
             warm_lambda: vec![0.0; m],
@@ -820,8 +843,6 @@ impl RiccatiSolver {
             self.inv_t[i] = 1.0 / self.t[i];
             self.gamma[i] = self.lambda[i] * self.inv_t[i];
         }
-        self.coupling_index.clear();
-        self.coupling_value.clear();
         for (k, s) in qp.stages.iter().enumerate() {
             // `H̄` on its upper triangle (rows `≤` column), all that the
             // recursion reads.
@@ -927,21 +948,16 @@ impl RiccatiSolver {
                     let (idx, val) = m.pattern.entries(s, arena);
                     for (&i, &v) in idx.iter().zip(val) {
                         self.scratch[i] += m.coupling * v;
-                        touch(i, &mut self.touched, &mut self.mark);
                     }
                 }
-                self.touched.sort_unstable();
-                let start = self.coupling_index.len();
-                for &i in &self.touched {
-                    self.coupling_index.push(i);
-                    self.coupling_value.push(self.scratch[i]);
+                let span = self.coupling_span[si.zeta + j].range();
+                let ci = &self.coupling_index[span.clone()];
+                let cv = &mut self.coupling_value[span];
+                for (v, &i) in cv.iter_mut().zip(ci) {
+                    *v = self.scratch[i];
+                    self.scratch[i] = 0.0;
                 }
-                clear(&mut self.scratch, &mut self.touched, &mut self.mark);
-                let (ci, cv) = (&self.coupling_index[start..], &self.coupling_value[start..]);
-                self.coupling_span[si.zeta + j] = Span {
-                    start,
-                    len: ci.len(),
-                };
+                let cv = &*cv;
                 if self.members.len() > PAIRWISE_MEMBERS {
                     // Large groups (the legs' 18 rows): `Σ Γ a aᵀ − w wᵀ/p`
                     // as one rank-1 update over the group's columns.
