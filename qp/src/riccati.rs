@@ -254,6 +254,8 @@ pub struct RiccatiSolver {
     gain: Vec<f64>,
     cost_to_go: Vec<f64>,
     cost_grad: Vec<f64>,
+    /// `P_{k+1} d_k` with the dynamics residual `d_k`, per stage `k < M`.
+    cost_to_go_rdyn: Vec<f64>,
     lg: Vec<f64>,
     pf: Vec<f64>,
     gbar: Vec<f64>,
@@ -416,6 +418,7 @@ impl RiccatiSolver {
             gain: vec![0.0; stages * nu * nx],
             cost_to_go: vec![0.0; stages * nx * nx],
             cost_grad: vec![0.0; stages * nx],
+            cost_to_go_rdyn: vec![0.0; horizon * nx],
             lg: vec![0.0; stages * nu],
             pf: vec![0.0; nx * nz],
             gbar: vec![0.0; stages * nz],
@@ -1005,6 +1008,15 @@ impl RiccatiSolver {
             }
             let s = &qp.stages[k];
             let p_next = &self.cost_to_go[(k + 1) * nx * nx..(k + 2) * nx * nx];
+            // `P_{k+1} d_k`, the same in both Newton steps. (The dynamics
+            // hold exactly from the start on, but for rounding.)
+            let pd = &mut self.cost_to_go_rdyn[k * nx..(k + 1) * nx];
+            pd.fill(0.0);
+            for (j, &dj) in self.rdyn[k * nx..(k + 1) * nx].iter().enumerate() {
+                if dj != 0.0 {
+                    dense::axpy(dj, &p_next[j * nx..(j + 1) * nx], pd);
+                }
+            }
             self.pf.fill(0.0);
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
                 let (src, dst) = (
@@ -1106,17 +1118,13 @@ impl RiccatiSolver {
             }
             let s = &qp.stages[k];
             // `s = P_{k+1} d_k + p_{k+1}`.
-            let p_next = &self.cost_to_go[(k + 1) * nx * nx..(k + 2) * nx * nx];
-            let d = &self.rdyn[k * nx..(k + 1) * nx];
-            self.scratch[..nx].copy_from_slice(&self.cost_grad[(k + 1) * nx..(k + 2) * nx]);
-            // The dynamics hold exactly from the start on, but for rounding.
-            for (j, &dj) in d.iter().enumerate() {
-                if dj != 0.0 {
-                    let col = &p_next[j * nx..(j + 1) * nx];
-                    for (v, &p) in self.scratch[..nx].iter_mut().zip(col) {
-                        *v += p * dj;
-                    }
-                }
+            let pd = &self.cost_to_go_rdyn[k * nx..(k + 1) * nx];
+            for ((v, &p), &q) in self.scratch[..nx]
+                .iter_mut()
+                .zip(&self.cost_grad[(k + 1) * nx..(k + 2) * nx])
+                .zip(pd)
+            {
+                *v = p + q;
             }
             let g = &mut self.gbar[k * nz..(k + 1) * nz];
             for (&(r, c), &v) in s.dyn_index.iter().zip(&s.dyn_value) {
