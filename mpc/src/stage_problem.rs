@@ -71,6 +71,9 @@ pub(crate) struct StageProblem {
     deadline: Option<Instant>,
     last_times: (Duration, Duration),
     scratch: Vec<(usize, f64)>,
+    /// Per index of `z`: one past its entry in the merged `scratch`, or 0
+    /// (all 0 between merges).
+    merged_at: Vec<usize>,
 }
 
 /// What an entry of a vestibular state's dynamics row holds.
@@ -394,6 +397,7 @@ impl StageProblem {
             deadline: None,
             last_times: Default::default(),
             scratch: Vec::with_capacity(8 * MAX_DOF * 6),
+            merged_at: vec![0; nx + n],
         };
         problem.write_fixed_rows();
         let rest = Trajectory::new(n, m);
@@ -702,6 +706,7 @@ impl StageProblem {
                     _ => [(up(i), 1.0), (0, 0.0), (0, 0.0)],
                 };
                 self.push_output(k - 1, c, -1.0, before);
+                merge_repeated(&mut self.scratch, &mut self.merged_at);
                 let a = std::mem::take(&mut self.scratch);
                 let change = cy - self.offsets[k - 1][c] - (r - self.refs[k - 1][c]);
                 self.qp.add_square(k, &a, change, rate);
@@ -780,11 +785,64 @@ fn output_pattern_col(col: usize, n: usize) -> usize {
     }
 }
 
+/// Sums the entries of `entries` with the same index into the first of
+/// them, in place (`merged_at`: one slot per index, all 0, and left so):
+/// the error rate's `y_k − y_{k−1}` repeats most of its indices, and a
+/// square's cost update is quadratic in the entries.
+fn merge_repeated(entries: &mut Vec<(usize, f64)>, merged_at: &mut [usize]) {
+    let mut len = 0;
+    for e in 0..entries.len() {
+        let (i, v) = entries[e];
+        match merged_at[i] {
+            0 => {
+                entries[len] = (i, v);
+                len += 1;
+                merged_at[i] = len;
+            }
+            at => entries[at - 1].1 += v,
+        }
+    }
+    entries.truncate(len);
+    for &(i, _) in entries.iter() {
+        merged_at[i] = 0;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::integrator;
     use crate::test_model::{self, COLS, G, JAC, ROWS, Y0};
+
+    /// Merging repeated indices leaves a square's cost as it was, and
+    /// its slots at 0.
+    #[test]
+    fn merged_entries_give_the_same_square() {
+        let entries = vec![
+            (3, 0.5),
+            (1, -2.0),
+            (3, 1.25),
+            (0, 4.0),
+            (1, 0.75),
+            (3, -0.5),
+        ];
+        let mut merged = entries.clone();
+        let mut at = vec![0; 4];
+        merge_repeated(&mut merged, &mut at);
+        assert_eq!(merged, vec![(3, 1.25), (1, -1.25), (0, 4.0)]);
+        assert!(at.iter().all(|&a| a == 0));
+        let mut b = qp::Builder::new(1, 3, 1);
+        b.dynamics_entry(0, 0, 0);
+        let mut want = b.build();
+        let mut got = want.clone();
+        want.add_square(0, &entries, 0.3, 2.0);
+        got.add_square(0, &merged, 0.3, 2.0);
+        let (hw, gw) = want.cost(0);
+        let (hg, gg) = got.cost(0);
+        for (a, b) in hw.iter().chain(gw).zip(hg.iter().chain(gg)) {
+            assert!((a - b).abs() < 1e-12, "{a} {b}");
+        }
+    }
 
     /// The test QP: two DoFs, `horizon` steps on the default grid.
     fn setup(horizon: usize, jac: &[f64]) -> (TimeGrid, Envelope, Objective, StageProblem) {
