@@ -69,10 +69,7 @@ fn kernels(c: &mut Criterion) {
         let mut p = vec![0.0; nx * nx];
         group.bench_function(BenchmarkId::new("cost_to_go", "hand"), |b| {
             b.iter(|| {
-                for (j, col) in p.chunks_exact_mut(nx).enumerate() {
-                    col.copy_from_slice(&h[(nu + j) * nz + nu..(nu + j + 1) * nz]);
-                }
-                dense::subtract_gram_upper(&rows, nx, &mut p);
+                dense::subtract_gram_upper(&rows, nx, &h[nu * nz + nu..], nz, &mut p);
                 black_box(&p);
             })
         });

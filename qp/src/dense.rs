@@ -91,23 +91,23 @@ pub fn solve_lower_rows(l: &[f64], n: usize, m: &mut [f64], cols: usize) {
     }
 }
 
-/// `P ← P − MᵀM` on the upper triangle of `P` (`cols × cols`, column
-/// `j` at `j·cols`, rows `0..=j` read), for `M` by rows of length
-/// `cols`; each result is mirrored into the lower triangle as it is
-/// written, so that `P` is whole.
+/// `P ← A − MᵀM` (`cols × cols`, column `j` of `P` at `j·cols`, of `A`
+/// at `j·lda`; `A`'s upper triangle read) for `M` by rows of length
+/// `cols`; each entry is written to both triangles as it is final, so
+/// that `P` is whole.
 ///
 /// By blocks of [`GRAM_ROWS`] × [`GRAM_COLS`] entries of `P`, each summed
 /// over `M`'s rows in registers and subtracted once, so that every
 /// element of `M` loaded serves several products (`benches/kernels.rs`
 /// times it against faer's triangular `matmul`).
-pub fn subtract_gram_upper(m: &[f64], cols: usize, p: &mut [f64]) {
+pub fn subtract_gram_upper(m: &[f64], cols: usize, a: &[f64], lda: usize, p: &mut [f64]) {
     let mut j = 0;
     while j + GRAM_COLS <= cols {
-        gram_block::<GRAM_COLS>(m, cols, j, p);
+        gram_block::<GRAM_COLS>(m, cols, j, (a, lda), p);
         j += GRAM_COLS;
     }
     for jj in j..cols {
-        gram_block::<1>(m, cols, jj, p);
+        gram_block::<1>(m, cols, jj, (a, lda), p);
     }
 }
 
@@ -117,7 +117,13 @@ const GRAM_COLS: usize = 4;
 
 /// Columns `j..j + W` of `P ← P − MᵀM`, rows `0..=j + W − 1` (each
 /// column to its diagonal).
-fn gram_block<const W: usize>(m: &[f64], cols: usize, j: usize, p: &mut [f64]) {
+fn gram_block<const W: usize>(
+    m: &[f64],
+    cols: usize,
+    j: usize,
+    (a, lda): (&[f64], usize),
+    p: &mut [f64],
+) {
     let top = j + W;
     let mut i = 0;
     while i < top {
@@ -145,7 +151,7 @@ fn gram_block<const W: usize>(m: &[f64], cols: usize, j: usize, p: &mut [f64]) {
         for (c, acc) in acc.iter().enumerate() {
             let jc = j + c;
             for q in 0..height.min((jc + 1).saturating_sub(i)) {
-                let v = p[jc * cols + i + q] - acc[q];
+                let v = a[jc * lda + i + q] - acc[q];
                 p[jc * cols + i + q] = v;
                 // The mirror entry, written as the upper one is final.
                 p[(i + q) * cols + jc] = v;
@@ -210,8 +216,8 @@ mod tests {
                     ((r.min(c) * 7 + r.max(c) * 3) % 17) as f64 / 4.0
                 })
                 .collect();
-            let mut p = p0.clone();
-            subtract_gram_upper(&m, cols, &mut p);
+            let mut p = vec![f64::NAN; cols * cols];
+            subtract_gram_upper(&m, cols, &p0, cols, &mut p);
             for c in 0..cols {
                 for r in 0..cols {
                     let g: f64 = (0..rows).map(|a| m[a * cols + r] * m[a * cols + c]).sum();

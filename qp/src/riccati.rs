@@ -848,15 +848,10 @@ impl RiccatiSolver {
         }
         for (k, s) in qp.stages.iter().enumerate() {
             // `H̄` on its upper triangle (rows `≤` column), all that the
-            // recursion reads.
+            // recursion reads (`H` is copied whole: one copy, not one per
+            // column).
             let h = &mut self.hbar[k * nz * nz..(k + 1) * nz * nz];
-            for (j, (col, from)) in h
-                .chunks_exact_mut(nz)
-                .zip(s.hessian.chunks_exact(nz))
-                .enumerate()
-            {
-                col[..=j].copy_from_slice(&from[..=j]);
-            }
+            h.copy_from_slice(&s.hessian);
             let si = &self.index[k];
             for (r, row) in s.rows.iter().enumerate() {
                 let g = side_sum(&self.gamma, si, r);
@@ -1070,11 +1065,7 @@ impl RiccatiSolver {
             }
             dense::solve_lower_rows(l, nu, gain, nx);
             let p = &mut self.cost_to_go[k * nx * nx..(k + 1) * nx * nx];
-            for (j, col) in p.chunks_exact_mut(nx).enumerate() {
-                let from = (nu + j) * nz + nu;
-                col[..=j].copy_from_slice(&h[from..=from + j]);
-            }
-            dense::subtract_gram_upper(gain, nx, p);
+            dense::subtract_gram_upper(gain, nx, &h[nu * nz + nu..], nz, p);
         }
         true
     }
