@@ -169,6 +169,50 @@ impl Progress {
     }
 }
 
+/// The best iterate of a solve that met the reduced tolerance (`z`, `ζ`,
+/// `t`, `λ`, `π`), returned as a reduced solution when a later iterate
+/// fails or settles: near the boundary the Newton steps can lose the dual
+/// residual they had (a Ruby Space soak's QP went from `rd` 5e-9 to 6e-4
+/// over 20 steps, then took a cold retry: 51 iterations).
+#[derive(Clone, Debug)]
+struct KeptIterate {
+    parts: [Vec<f64>; 5],
+    objective: f64,
+    merit: f64,
+    valid: bool,
+}
+
+impl KeptIterate {
+    fn new(lens: [usize; 5]) -> Self {
+        KeptIterate {
+            parts: lens.map(|n| vec![0.0; n]),
+            objective: 0.0,
+            merit: f64::INFINITY,
+            valid: false,
+        }
+    }
+
+    fn clear(&mut self) {
+        (self.merit, self.valid) = (f64::INFINITY, false);
+    }
+
+    /// Keeps the iterate if its merit is the best so far.
+    fn offer(&mut self, merit: f64, objective: f64, parts: [&[f64]; 5]) {
+        if merit < self.merit {
+            for (kept, part) in self.parts.iter_mut().zip(parts) {
+                kept.copy_from_slice(part);
+            }
+            (self.merit, self.objective, self.valid) = (merit, objective, true);
+        }
+    }
+
+    fn restore(&self, parts: [&mut Vec<f64>; 5]) {
+        for (part, kept) in parts.into_iter().zip(&self.parts) {
+            part.copy_from_slice(kept);
+        }
+    }
+}
+
 /// Slack groups of up to this many rows are eliminated member by member
 /// (no cancellation when a row is active); larger ones (the legs') by one
 /// rank-1 update, which costs `O(columns²)` instead of `O(rows² · nnz²)`.
@@ -287,6 +331,7 @@ pub struct RiccatiSolver {
     /// Multipliers of the last solution, and whether there is one.
     warm_lambda: Vec<f64>,
     warm_valid: bool,
+    kept: KeptIterate,
     retried_cold: bool,
 }
 
@@ -348,6 +393,8 @@ impl RiccatiSolver {
         }
         let m = first;
         let stages = horizon + 1;
+        // Each slack's coupling pattern: the sorted union of its rows'
+        // patterns and its quadratic rows' `v` and `d`.
         let (mut coupling_index, mut coupling_span) = (Vec::new(), Vec::with_capacity(zeta));
         for s in &qp.stages {
             for j in 0..s.penalties.len() {
@@ -371,8 +418,7 @@ impl RiccatiSolver {
             }
         }
         // Largest slack group: members and its quadratic rows' gradients'
-        // entries (at most `nz` each); every coupling vector has at most
-        // `nz` entries.
+        // entries (at most `nz` each).
         let (mut max_members, mut max_arena) = (0, 0);
         for s in &qp.stages {
             for j in 0..s.penalties.len() {
@@ -442,6 +488,7 @@ impl RiccatiSolver {
             objective: 0.0,
             warm_lambda: vec![0.0; m],
             warm_valid: false,
+            kept: KeptIterate::new([stages * nz, zeta, m, m, stages * nx]),
             retried_cold: false,
         }
     }
@@ -540,6 +587,7 @@ impl RiccatiSolver {
     /// The interior-point iterations from a cold or a warm start.
     fn iterate(&mut self, qp: &StageQp, deadline: Option<Instant>, warm: bool) -> Outcome {
         self.iterations = 0;
+        self.kept.clear();
         self.start(qp, warm);
         // Consecutive steps too short to make progress.
         let mut stall = 0;
@@ -547,11 +595,12 @@ impl RiccatiSolver {
         loop {
             let (res_p, res_d, gap, mu) = self.residuals(qp);
             let obj_scale = self.objective.abs().max(1.0);
-            let no_progress = progress.stalled_after(res_p.max(res_d).max(gap / obj_scale));
+            let merit = res_p.max(res_d).max(gap / obj_scale);
+            let no_progress = progress.stalled_after(merit);
             let tol = self.settings.tolerance;
             let finite = res_p.is_finite() && res_d.is_finite() && gap.is_finite();
             if !finite {
-                return Outcome::Failed(QpFailure::Numerical);
+                return self.kept_or(QpFailure::Numerical);
             }
             if res_p <= tol && res_d <= tol && gap <= tol * obj_scale {
                 return Outcome::Solved;
@@ -565,28 +614,30 @@ impl RiccatiSolver {
             {
                 return Outcome::Reduced;
             }
-            let reduced = |s: &Self| {
-                let rt = s.settings.reduced_tolerance;
-                res_p <= rt && res_d <= rt && gap <= rt * obj_scale && s.iterations > 0
-            };
+            let rt = self.settings.reduced_tolerance;
+            if res_p <= rt && res_d <= rt && gap <= rt * obj_scale && self.iterations > 0 {
+                self.kept.offer(
+                    merit,
+                    self.objective,
+                    [&self.z, &self.zeta, &self.t, &self.lambda, &self.pi],
+                );
+            }
             if self.iterations >= self.settings.max_iterations
                 || stall >= STALL_STEPS
                 || no_progress
-                || (progress.settled() && reduced(self))
+                || (progress.settled() && self.kept.valid)
             {
-                return if reduced(self) {
-                    Outcome::Reduced
-                } else if self.iterations >= self.settings.max_iterations {
-                    Outcome::Failed(QpFailure::MaxIterations)
+                return self.kept_or(if self.iterations >= self.settings.max_iterations {
+                    QpFailure::MaxIterations
                 } else {
-                    Outcome::Failed(QpFailure::Numerical)
-                };
+                    QpFailure::Numerical
+                });
             }
             if deadline.is_some_and(|d| Instant::now() >= d) {
                 return Outcome::Deadline;
             }
             if !self.factorise(qp) {
-                return Outcome::Failed(QpFailure::Numerical);
+                return self.kept_or(QpFailure::Numerical);
             }
             // Predictor.
             for i in 0..self.t.len() {
@@ -628,6 +679,23 @@ impl RiccatiSolver {
             self.take_step(alpha);
             self.iterations += 1;
         }
+    }
+
+    /// The best iterate that met the reduced tolerance, as a reduced
+    /// solution, if there is one; else the failure.
+    fn kept_or(&mut self, failure: QpFailure) -> Outcome {
+        if !self.kept.valid {
+            return Outcome::Failed(failure);
+        }
+        self.objective = self.kept.objective;
+        self.kept.restore([
+            &mut self.z,
+            &mut self.zeta,
+            &mut self.t,
+            &mut self.lambda,
+            &mut self.pi,
+        ]);
+        Outcome::Reduced
     }
 
     /// The starting point: the start's inputs rolled out (in the MPC the
@@ -1923,6 +1991,39 @@ mod tests {
         let qp = small_qp();
         let mut s = RiccatiSolver::new(&qp, Settings::default());
         assert_eq!(s.solve(&qp, None), Outcome::Solved);
+    }
+
+    /// With a tolerance no iterate can meet, the solve ends on its
+    /// progress rules and returns the best iterate that met the reduced
+    /// tolerance, restored whole: its residuals are within that
+    /// tolerance, its merit is the best kept, and its objective is that
+    /// of its `z` and `ζ`.
+    #[test]
+    fn unreachable_tolerance_returns_the_best_reduced_iterate() {
+        let qp = small_qp();
+        let settings = Settings {
+            tolerance: 1e-300,
+            max_iterations: 200,
+            ..Settings::default()
+        };
+        let mut s = RiccatiSolver::new(&qp, settings);
+        assert_eq!(s.solve(&qp, None), Outcome::Reduced);
+        assert!(s.iterations() < settings.max_iterations);
+        let best = s.kept.merit;
+        let objective = s.objective();
+        let (res_p, res_d, gap, _) = s.residuals(&qp);
+        let obj_scale = s.objective.abs().max(1.0);
+        let rt = settings.reduced_tolerance;
+        assert!(res_p <= rt && res_d <= rt && gap <= rt * obj_scale);
+        assert_eq!(res_p.max(res_d).max(gap / obj_scale), best);
+        let m = qp.horizon() + 1;
+        let z: Vec<Vec<f64>> = (0..m).map(|k| s.z(k).to_vec()).collect();
+        let slacks: Vec<Vec<f64>> = (0..m).map(|k| s.slacks(k).to_vec()).collect();
+        let f = qp.objective(&z, &slacks);
+        assert!(
+            (f - objective).abs() <= 1e-12 * f.abs().max(1.0),
+            "{f} {objective}"
+        );
     }
 
     fn nx_nz(s: &RiccatiSolver) -> usize {
