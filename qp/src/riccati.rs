@@ -38,8 +38,9 @@ pub struct Settings {
     /// least 1) and the complementarity gap (relative to the objective,
     /// at least 1).
     pub tolerance: f64,
-    /// The tolerance of a reduced-accuracy solution, accepted at the
-    /// iteration limit or when the iterates stall.
+    /// The tolerance of a reduced-accuracy solution: the best iterate
+    /// that met it is returned at the iteration limit, when the iterates
+    /// stall or settle, or when a later one cannot be factorised.
     pub reduced_tolerance: f64,
     /// Start from the last solution's multipliers (see
     /// [`RiccatiSolver::solve`]); a warm start that fails is retried
