@@ -999,7 +999,10 @@ impl RiccatiSolver {
                     }
                     clear(&mut self.scratch, &mut self.touched, &mut self.mark);
                     self.members.push(Member {
-                        pattern: Pattern::Arena(start, self.arena_index.len() - start),
+                        pattern: Pattern::Arena(Span {
+                            start,
+                            len: self.arena_index.len() - start,
+                        }),
                         weight: g * c * c,
                         gamma: (g, 0.0),
                         c,
@@ -1360,7 +1363,7 @@ struct Member {
 #[derive(Clone, Copy, Debug)]
 enum Pattern {
     Row(Span),
-    Arena(usize, usize),
+    Arena(Span),
 }
 
 impl Pattern {
@@ -1372,9 +1375,7 @@ impl Pattern {
     ) -> (&'a [usize], &'a [f64]) {
         match self {
             Pattern::Row(span) => (&s.index[span.range()], &s.value[span.range()]),
-            Pattern::Arena(start, len) => {
-                (&arena.0[start..start + len], &arena.1[start..start + len])
-            }
+            Pattern::Arena(span) => (&arena.0[span.range()], &arena.1[span.range()]),
         }
     }
 }
